@@ -1,0 +1,413 @@
+"""ORCA (optimal reciprocal collision avoidance) as one numba kernel over envs and agents.
+
+A line-by-line port of RVO2's Agent.cc (van den Berg, Guy, Lin, Manocha), with the k-D tree
+replaced by an exact brute-force k-nearest search, which returns the same neighbours in the same
+(distance) order. Lines are rows [point_x, point_y, direction_x, direction_y].
+
+Derived from RVO2 (Agent.cc, KdTree.cc), Copyright 2008 University of North Carolina at Chapel
+Hill, licensed under the Apache License, Version 2.0.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+RVO_EPSILON = 1e-5
+
+
+@njit(cache=True, inline="always")
+def _det(ax, ay, bx, by):
+    return ax * by - ay * bx
+
+
+@njit(cache=True)
+def _linear_program1(lines, line_no, radius, opt_x, opt_y, direction_opt):
+    px, py, dx, dy = lines[line_no, 0], lines[line_no, 1], lines[line_no, 2], lines[line_no, 3]
+    dot = px * dx + py * dy
+    disc = dot * dot + radius * radius - (px * px + py * py)
+    if disc < 0.0:
+        return False, 0.0, 0.0
+    sq = math.sqrt(disc)
+    t_left = -dot - sq
+    t_right = -dot + sq
+    for i in range(line_no):
+        denominator = _det(dx, dy, lines[i, 2], lines[i, 3])
+        numerator = _det(lines[i, 2], lines[i, 3], px - lines[i, 0], py - lines[i, 1])
+        if abs(denominator) <= RVO_EPSILON:
+            if numerator < 0.0:
+                return False, 0.0, 0.0
+            continue
+        t = numerator / denominator
+        if denominator >= 0.0:
+            t_right = min(t_right, t)
+        else:
+            t_left = max(t_left, t)
+        if t_left > t_right:
+            return False, 0.0, 0.0
+    if direction_opt:
+        if opt_x * dx + opt_y * dy > 0.0:
+            return True, px + t_right * dx, py + t_right * dy
+        return True, px + t_left * dx, py + t_left * dy
+    t = dx * (opt_x - px) + dy * (opt_y - py)
+    if t < t_left:
+        t = t_left
+    elif t > t_right:
+        t = t_right
+    return True, px + t * dx, py + t * dy
+
+
+@njit(cache=True)
+def _linear_program2(lines, n_lines, radius, opt_x, opt_y, direction_opt):
+    """Returns (index of the first line that failed or n_lines, result x, result y)."""
+    if direction_opt:
+        rx, ry = opt_x * radius, opt_y * radius
+    elif opt_x * opt_x + opt_y * opt_y > radius * radius:
+        norm = math.sqrt(opt_x * opt_x + opt_y * opt_y)
+        rx, ry = opt_x / norm * radius, opt_y / norm * radius
+    else:
+        rx, ry = opt_x, opt_y
+    for i in range(n_lines):
+        if _det(lines[i, 2], lines[i, 3], lines[i, 0] - rx, lines[i, 1] - ry) > 0.0:
+            ok, nx, ny = _linear_program1(lines, i, radius, opt_x, opt_y, direction_opt)
+            if not ok:
+                return i, rx, ry
+            rx, ry = nx, ny
+    return n_lines, rx, ry
+
+
+@njit(cache=True)
+def _linear_program3(lines, n_lines, n_obst_lines, begin_line, radius, rx, ry, proj):
+    distance = 0.0
+    for i in range(begin_line, n_lines):
+        ix, iy, idx, idy = lines[i, 0], lines[i, 1], lines[i, 2], lines[i, 3]
+        if _det(idx, idy, ix - rx, iy - ry) > distance:
+            n_proj = n_obst_lines
+            for k in range(n_obst_lines):
+                proj[k, :] = lines[k, :]
+            for j in range(n_obst_lines, i):
+                jx, jy, jdx, jdy = lines[j, 0], lines[j, 1], lines[j, 2], lines[j, 3]
+                determinant = _det(idx, idy, jdx, jdy)
+                if abs(determinant) <= RVO_EPSILON:
+                    if idx * jdx + idy * jdy > 0.0:
+                        continue
+                    lpx, lpy = 0.5 * (ix + jx), 0.5 * (iy + jy)
+                else:
+                    s = _det(jdx, jdy, ix - jx, iy - jy) / determinant
+                    lpx, lpy = ix + s * idx, iy + s * idy
+                ddx, ddy = jdx - idx, jdy - idy
+                norm = math.sqrt(ddx * ddx + ddy * ddy)
+                proj[n_proj, 0] = lpx
+                proj[n_proj, 1] = lpy
+                proj[n_proj, 2] = ddx / norm
+                proj[n_proj, 3] = ddy / norm
+                n_proj += 1
+            fail, nx, ny = _linear_program2(proj, n_proj, radius, -idy, idx, True)
+            if fail >= n_proj:
+                rx, ry = nx, ny
+            # else: floating point error; RVO2 keeps the current result.
+            distance = _det(idx, idy, ix - rx, iy - ry)
+    return rx, ry
+
+
+@njit(cache=True)
+def _obstacle_lines(px, py, vx, vy, radius, time_horizon_obst, max_speed, e,
+                    o_point, o_dir, o_next, o_prev, o_convex, o_count,
+                    obst_dist, obst_idx, lines):
+    """Fill `lines` with the obstacle ORCA lines of one agent; returns their count."""
+    range_sq = (time_horizon_obst * max_speed + radius) ** 2
+    n_obst = 0
+    for k in range(o_count[e]):
+        k2 = o_next[e, k]
+        ax, ay = o_point[e, k, 0], o_point[e, k, 1]
+        bx, by = o_point[e, k2, 0], o_point[e, k2, 1]
+        left_of_line = _det(ax - px, ay - py, bx - ax, by - ay)
+        seg_sq = (bx - ax) ** 2 + (by - ay) ** 2
+        if left_of_line >= 0.0 or left_of_line * left_of_line / seg_sq >= range_sq:
+            continue  # RVO2 only sees an edge from its right side, within range.
+        r = ((px - ax) * (bx - ax) + (py - ay) * (by - ay)) / seg_sq
+        if r < 0.0:
+            dist_sq = (px - ax) ** 2 + (py - ay) ** 2
+        elif r > 1.0:
+            dist_sq = (px - bx) ** 2 + (py - by) ** 2
+        else:
+            dist_sq = (px - ax - r * (bx - ax)) ** 2 + (py - ay - r * (by - ay)) ** 2
+        if dist_sq < range_sq:
+            m = n_obst
+            while m > 0 and dist_sq < obst_dist[m - 1]:
+                obst_dist[m] = obst_dist[m - 1]
+                obst_idx[m] = obst_idx[m - 1]
+                m -= 1
+            obst_dist[m] = dist_sq
+            obst_idx[m] = k
+            n_obst += 1
+
+    inv_th = 1.0 / time_horizon_obst
+    radius_sq = radius * radius
+    n_lines = 0
+    for q in range(n_obst):
+        o1 = obst_idx[q]
+        o2 = o_next[e, o1]
+        rp1x, rp1y = o_point[e, o1, 0] - px, o_point[e, o1, 1] - py
+        rp2x, rp2y = o_point[e, o2, 0] - px, o_point[e, o2, 1] - py
+        covered = False
+        for j in range(n_lines):
+            if (_det(inv_th * rp1x - lines[j, 0], inv_th * rp1y - lines[j, 1], lines[j, 2], lines[j, 3])
+                    - inv_th * radius >= -RVO_EPSILON
+                    and _det(inv_th * rp2x - lines[j, 0], inv_th * rp2y - lines[j, 1], lines[j, 2], lines[j, 3])
+                    - inv_th * radius >= -RVO_EPSILON):
+                covered = True
+                break
+        if covered:
+            continue
+        dist_sq1 = rp1x * rp1x + rp1y * rp1y
+        dist_sq2 = rp2x * rp2x + rp2y * rp2y
+        ovx, ovy = o_point[e, o2, 0] - o_point[e, o1, 0], o_point[e, o2, 1] - o_point[e, o1, 1]
+        s = (-rp1x * ovx - rp1y * ovy) / (ovx * ovx + ovy * ovy)
+        dist_sq_line = (-rp1x - s * ovx) ** 2 + (-rp1y - s * ovy) ** 2
+
+        if s < 0.0 and dist_sq1 <= radius_sq:
+            if o_convex[e, o1]:
+                norm = math.sqrt(dist_sq1)
+                lines[n_lines, 0] = 0.0
+                lines[n_lines, 1] = 0.0
+                lines[n_lines, 2] = -rp1y / norm
+                lines[n_lines, 3] = rp1x / norm
+                n_lines += 1
+            continue
+        if s > 1.0 and dist_sq2 <= radius_sq:
+            if o_convex[e, o2] and _det(rp2x, rp2y, o_dir[e, o2, 0], o_dir[e, o2, 1]) >= 0.0:
+                norm = math.sqrt(dist_sq2)
+                lines[n_lines, 0] = 0.0
+                lines[n_lines, 1] = 0.0
+                lines[n_lines, 2] = -rp2y / norm
+                lines[n_lines, 3] = rp2x / norm
+                n_lines += 1
+            continue
+        if 0.0 <= s <= 1.0 and dist_sq_line <= radius_sq:
+            lines[n_lines, 0] = 0.0
+            lines[n_lines, 1] = 0.0
+            lines[n_lines, 2] = -o_dir[e, o1, 0]
+            lines[n_lines, 3] = -o_dir[e, o1, 1]
+            n_lines += 1
+            continue
+
+        if s < 0.0 and dist_sq_line <= radius_sq:
+            if not o_convex[e, o1]:
+                continue
+            o2 = o1
+            leg1 = math.sqrt(dist_sq1 - radius_sq)
+            llx = (rp1x * leg1 - rp1y * radius) / dist_sq1
+            lly = (rp1x * radius + rp1y * leg1) / dist_sq1
+            rlx = (rp1x * leg1 + rp1y * radius) / dist_sq1
+            rly = (-rp1x * radius + rp1y * leg1) / dist_sq1
+        elif s > 1.0 and dist_sq_line <= radius_sq:
+            if not o_convex[e, o2]:
+                continue
+            o1 = o2
+            leg2 = math.sqrt(dist_sq2 - radius_sq)
+            llx = (rp2x * leg2 - rp2y * radius) / dist_sq2
+            lly = (rp2x * radius + rp2y * leg2) / dist_sq2
+            rlx = (rp2x * leg2 + rp2y * radius) / dist_sq2
+            rly = (-rp2x * radius + rp2y * leg2) / dist_sq2
+        else:
+            if o_convex[e, o1]:
+                leg1 = math.sqrt(dist_sq1 - radius_sq)
+                llx = (rp1x * leg1 - rp1y * radius) / dist_sq1
+                lly = (rp1x * radius + rp1y * leg1) / dist_sq1
+            else:
+                llx, lly = -o_dir[e, o1, 0], -o_dir[e, o1, 1]
+            if o_convex[e, o2]:
+                leg2 = math.sqrt(dist_sq2 - radius_sq)
+                rlx = (rp2x * leg2 + rp2y * radius) / dist_sq2
+                rly = (-rp2x * radius + rp2y * leg2) / dist_sq2
+            else:
+                rlx, rly = o_dir[e, o1, 0], o_dir[e, o1, 1]
+
+        left_neighbor = o_prev[e, o1]
+        left_foreign = False
+        right_foreign = False
+        if o_convex[e, o1] and _det(llx, lly, -o_dir[e, left_neighbor, 0], -o_dir[e, left_neighbor, 1]) >= 0.0:
+            llx, lly = -o_dir[e, left_neighbor, 0], -o_dir[e, left_neighbor, 1]
+            left_foreign = True
+        if o_convex[e, o2] and _det(rlx, rly, o_dir[e, o2, 0], o_dir[e, o2, 1]) <= 0.0:
+            rlx, rly = o_dir[e, o2, 0], o_dir[e, o2, 1]
+            right_foreign = True
+
+        lcx, lcy = inv_th * (o_point[e, o1, 0] - px), inv_th * (o_point[e, o1, 1] - py)
+        rcx, rcy = inv_th * (o_point[e, o2, 0] - px), inv_th * (o_point[e, o2, 1] - py)
+        cvx, cvy = rcx - lcx, rcy - lcy
+        same = o1 == o2
+        if same:
+            t = 0.5
+        else:
+            t = ((vx - lcx) * cvx + (vy - lcy) * cvy) / (cvx * cvx + cvy * cvy)
+        t_left = (vx - lcx) * llx + (vy - lcy) * lly
+        t_right = (vx - rcx) * rlx + (vy - rcy) * rly
+
+        if (t < 0.0 and t_left < 0.0) or (same and t_left < 0.0 and t_right < 0.0):
+            wx, wy = vx - lcx, vy - lcy
+            norm = math.sqrt(wx * wx + wy * wy)
+            ux, uy = wx / norm, wy / norm
+            lines[n_lines, 0] = lcx + radius * inv_th * ux
+            lines[n_lines, 1] = lcy + radius * inv_th * uy
+            lines[n_lines, 2] = uy
+            lines[n_lines, 3] = -ux
+            n_lines += 1
+            continue
+        if t > 1.0 and t_right < 0.0:
+            wx, wy = vx - rcx, vy - rcy
+            norm = math.sqrt(wx * wx + wy * wy)
+            ux, uy = wx / norm, wy / norm
+            lines[n_lines, 0] = rcx + radius * inv_th * ux
+            lines[n_lines, 1] = rcy + radius * inv_th * uy
+            lines[n_lines, 2] = uy
+            lines[n_lines, 3] = -ux
+            n_lines += 1
+            continue
+
+        inf = np.inf
+        if t < 0.0 or t > 1.0 or same:
+            d_cut = inf
+        else:
+            d_cut = (vx - lcx - t * cvx) ** 2 + (vy - lcy - t * cvy) ** 2
+        d_left = inf if t_left < 0.0 else (vx - lcx - t_left * llx) ** 2 + (vy - lcy - t_left * lly) ** 2
+        d_right = inf if t_right < 0.0 else (vx - rcx - t_right * rlx) ** 2 + (vy - rcy - t_right * rly) ** 2
+
+        if d_cut <= d_left and d_cut <= d_right:
+            ldx, ldy = -o_dir[e, o1, 0], -o_dir[e, o1, 1]
+            lines[n_lines, 0] = lcx + radius * inv_th * -ldy
+            lines[n_lines, 1] = lcy + radius * inv_th * ldx
+            lines[n_lines, 2] = ldx
+            lines[n_lines, 3] = ldy
+            n_lines += 1
+            continue
+        if d_left <= d_right:
+            if left_foreign:
+                continue
+            lines[n_lines, 0] = lcx + radius * inv_th * -lly
+            lines[n_lines, 1] = lcy + radius * inv_th * llx
+            lines[n_lines, 2] = llx
+            lines[n_lines, 3] = lly
+            n_lines += 1
+            continue
+        if right_foreign:
+            continue
+        ldx, ldy = -rlx, -rly
+        lines[n_lines, 0] = rcx + radius * inv_th * -ldy
+        lines[n_lines, 1] = rcy + radius * inv_th * ldx
+        lines[n_lines, 2] = ldx
+        lines[n_lines, 3] = ldy
+        n_lines += 1
+    return n_lines
+
+
+@njit(cache=True)
+def orca_velocities(position, velocity, radius, max_speed, pref_velocity, compute, observable,
+                    neighbor_dist, max_neighbors, time_horizon, time_horizon_obst, time_step,
+                    o_point, o_dir, o_next, o_prev, o_convex, o_count, out):
+    """New ORCA velocities of every agent with `compute` set, in every env.
+
+    Args:
+        position, velocity, pref_velocity: (E, A, 2) metres, m/s.
+        radius, max_speed: (E, A) metres (already inflated), m/s.
+        compute: (E, A) agents whose velocity is computed; others keep out[e, i] untouched.
+        observable: (E, A) agents that others react to (inactive agents and an invisible robot
+            are not observable).
+        neighbor_dist: metres; max_neighbors: count; time_horizon, time_horizon_obst, time_step:
+            seconds.
+        o_*: wall vertices from `crowdnav.sim.obstacles.build_obstacles`.
+        out: (E, A, 2) written in place.
+    """
+    n_envs, n_agents = position.shape[0], position.shape[1]
+    max_obst = o_point.shape[1]
+    lines = np.empty((max_neighbors + max_obst, 4))
+    proj = np.empty((max_neighbors + max_obst, 4))
+    nb_dist = np.empty(max_neighbors + 1)
+    nb_idx = np.empty(max_neighbors + 1, dtype=np.int64)
+    obst_dist = np.empty(max_obst + 1)
+    obst_idx = np.empty(max_obst + 1, dtype=np.int64)
+    inv_th = 1.0 / time_horizon
+    inv_dt = 1.0 / time_step
+    for e in range(n_envs):
+        for i in range(n_agents):
+            if not compute[e, i]:
+                continue
+            px, py = position[e, i, 0], position[e, i, 1]
+            vx, vy = velocity[e, i, 0], velocity[e, i, 1]
+            r_i = radius[e, i]
+            n_lines = _obstacle_lines(px, py, vx, vy, r_i, time_horizon_obst, max_speed[e, i], e,
+                                      o_point, o_dir, o_next, o_prev, o_convex, o_count,
+                                      obst_dist, obst_idx, lines)
+            n_obst_lines = n_lines
+
+            # k nearest observable agents within neighbor_dist, sorted by distance (RVO2 order).
+            range_sq = neighbor_dist * neighbor_dist
+            n_nb = 0
+            if max_neighbors > 0:
+                for j in range(n_agents):
+                    if j == i or not observable[e, j]:
+                        continue
+                    d_sq = (px - position[e, j, 0]) ** 2 + (py - position[e, j, 1]) ** 2
+                    if d_sq < range_sq:
+                        if n_nb < max_neighbors:
+                            n_nb += 1
+                        m = n_nb - 1
+                        while m > 0 and d_sq < nb_dist[m - 1]:
+                            nb_dist[m] = nb_dist[m - 1]
+                            nb_idx[m] = nb_idx[m - 1]
+                            m -= 1
+                        nb_dist[m] = d_sq
+                        nb_idx[m] = j
+                        if n_nb == max_neighbors:
+                            range_sq = nb_dist[n_nb - 1]
+
+            for q in range(n_nb):
+                j = nb_idx[q]
+                rpx, rpy = position[e, j, 0] - px, position[e, j, 1] - py
+                rvx, rvy = vx - velocity[e, j, 0], vy - velocity[e, j, 1]
+                dist_sq = rpx * rpx + rpy * rpy
+                comb_r = r_i + radius[e, j]
+                comb_r_sq = comb_r * comb_r
+                if dist_sq > comb_r_sq:
+                    wx, wy = rvx - inv_th * rpx, rvy - inv_th * rpy
+                    w_len_sq = wx * wx + wy * wy
+                    dot = wx * rpx + wy * rpy
+                    if dot < 0.0 and dot * dot > comb_r_sq * w_len_sq:
+                        w_len = math.sqrt(w_len_sq)
+                        ux, uy = wx / w_len, wy / w_len
+                        dx, dy = uy, -ux
+                        scale = comb_r * inv_th - w_len
+                        u_x, u_y = scale * ux, scale * uy
+                    else:
+                        leg = math.sqrt(dist_sq - comb_r_sq)
+                        if _det(rpx, rpy, wx, wy) > 0.0:
+                            dx = (rpx * leg - rpy * comb_r) / dist_sq
+                            dy = (rpx * comb_r + rpy * leg) / dist_sq
+                        else:
+                            dx = -(rpx * leg + rpy * comb_r) / dist_sq
+                            dy = -(-rpx * comb_r + rpy * leg) / dist_sq
+                        proj_len = rvx * dx + rvy * dy
+                        u_x, u_y = proj_len * dx - rvx, proj_len * dy - rvy
+                else:
+                    wx, wy = rvx - inv_dt * rpx, rvy - inv_dt * rpy
+                    w_len = math.sqrt(wx * wx + wy * wy)
+                    ux, uy = wx / w_len, wy / w_len
+                    dx, dy = uy, -ux
+                    scale = comb_r * inv_dt - w_len
+                    u_x, u_y = scale * ux, scale * uy
+                lines[n_lines, 0] = vx + 0.5 * u_x
+                lines[n_lines, 1] = vy + 0.5 * u_y
+                lines[n_lines, 2] = dx
+                lines[n_lines, 3] = dy
+                n_lines += 1
+
+            speed = max_speed[e, i]
+            fail, rx, ry = _linear_program2(lines, n_lines, speed, pref_velocity[e, i, 0],
+                                            pref_velocity[e, i, 1], False)
+            if fail < n_lines:
+                rx, ry = _linear_program3(lines, n_lines, n_obst_lines, fail, speed, rx, ry, proj)
+            out[e, i, 0] = rx
+            out[e, i, 1] = ry

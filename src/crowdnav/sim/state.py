@@ -1,0 +1,137 @@
+"""World state of E environments as structure-of-arrays, and one episode's initial state."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+from crowdnav.sim.obstacles import ObstacleArrays, build_obstacles
+
+
+@dataclass(frozen=True)
+class EpisodeStart:
+    """Initial state of one episode, as a scenario draws it. N humans, W walls.
+
+    Shapes: human_position, human_goal, human_velocity (N, 2); human_radius, human_v_pref,
+    human_group (N,); robot_* are (2,) vectors or floats; walls (W, 4) segments [x1, y1, x2, y2].
+    """
+
+    human_position: np.ndarray
+    human_goal: np.ndarray
+    human_velocity: np.ndarray
+    human_radius: np.ndarray
+    human_v_pref: np.ndarray
+    human_group: np.ndarray
+    robot_position: np.ndarray
+    robot_goal: np.ndarray
+    robot_radius: float
+    robot_v_pref: float
+    robot_heading: float
+    walls: np.ndarray
+
+    @property
+    def num_humans(self) -> int:
+        return int(self.human_position.shape[0])
+
+
+@dataclass
+class WorldState:
+    """Mutable state of E envs; humans padded to N with `human_active`, walls padded to W."""
+
+    human_position: np.ndarray  # (E, N, 2) metres
+    human_velocity: np.ndarray  # (E, N, 2) m/s
+    human_goal: np.ndarray  # (E, N, 2) metres
+    human_radius: np.ndarray  # (E, N) metres
+    human_v_pref: np.ndarray  # (E, N) m/s
+    human_group: np.ndarray  # (E, N) int, -1 for a lone walker
+    human_active: np.ndarray  # (E, N) bool
+    robot_position: np.ndarray  # (E, 2)
+    robot_velocity: np.ndarray  # (E, 2)
+    robot_goal: np.ndarray  # (E, 2)
+    robot_radius: np.ndarray  # (E,)
+    robot_v_pref: np.ndarray  # (E,)
+    robot_heading: np.ndarray  # (E,) radians
+    robot_visible: np.ndarray  # (E,) bool: do humans react to the robot
+    walls: np.ndarray  # (E, W, 4)
+    wall_active: np.ndarray  # (E, W) bool
+    obstacles: ObstacleArrays  # RVO2 vertices of the walls, rebuilt when walls change
+    time: np.ndarray  # (E,) seconds since the episode began
+
+    @property
+    def num_envs(self) -> int:
+        return int(self.human_position.shape[0])
+
+    @property
+    def max_humans(self) -> int:
+        return int(self.human_position.shape[1])
+
+    def copy(self) -> WorldState:
+        values = {}
+        for f in fields(self):
+            value = getattr(self, f.name)
+            values[f.name] = ObstacleArrays(*(a.copy() for a in value)) if f.name == "obstacles" else value.copy()
+        return WorldState(**values)
+
+
+def empty_state(num_envs: int, max_humans: int, max_walls: int) -> WorldState:
+    """A state of E envs with no humans, no walls and the robot at the origin."""
+    e, n, w = num_envs, max_humans, max_walls
+    return WorldState(
+        human_position=np.zeros((e, n, 2)),
+        human_velocity=np.zeros((e, n, 2)),
+        human_goal=np.zeros((e, n, 2)),
+        human_radius=np.full((e, n), 0.3),
+        human_v_pref=np.ones((e, n)),
+        human_group=np.full((e, n), -1, dtype=np.int64),
+        human_active=np.zeros((e, n), dtype=bool),
+        robot_position=np.zeros((e, 2)),
+        robot_velocity=np.zeros((e, 2)),
+        robot_goal=np.zeros((e, 2)),
+        robot_radius=np.full(e, 0.3),
+        robot_v_pref=np.ones(e),
+        robot_heading=np.zeros(e),
+        robot_visible=np.zeros(e, dtype=bool),
+        walls=np.zeros((e, w, 4)),
+        wall_active=np.zeros((e, w), dtype=bool),
+        obstacles=build_obstacles(np.zeros((e, 0, 4))),
+        time=np.zeros(e),
+    )
+
+
+def load_episode(state: WorldState, env: int, start: EpisodeStart, robot_visible: bool) -> None:
+    """Write one episode's initial state into env `env` of `state` (obstacles not rebuilt)."""
+    n, w = start.num_humans, start.walls.shape[0]
+    if n > state.max_humans:
+        raise ValueError(f"episode has {n} humans but the state holds at most {state.max_humans}")
+    if w > state.walls.shape[1]:
+        raise ValueError(f"episode has {w} walls but the state holds at most {state.walls.shape[1]}")
+    state.human_active[env] = False
+    state.human_active[env, :n] = True
+    state.human_position[env] = 0.0
+    state.human_position[env, :n] = start.human_position
+    state.human_goal[env] = 0.0
+    state.human_goal[env, :n] = start.human_goal
+    state.human_velocity[env] = 0.0
+    state.human_velocity[env, :n] = start.human_velocity
+    state.human_radius[env, :n] = start.human_radius
+    state.human_v_pref[env, :n] = start.human_v_pref
+    state.human_group[env] = -1
+    state.human_group[env, :n] = start.human_group
+    state.robot_position[env] = start.robot_position
+    state.robot_goal[env] = start.robot_goal
+    state.robot_velocity[env] = 0.0
+    state.robot_radius[env] = start.robot_radius
+    state.robot_v_pref[env] = start.robot_v_pref
+    state.robot_heading[env] = start.robot_heading
+    state.robot_visible[env] = robot_visible
+    state.walls[env] = 0.0
+    state.walls[env, :w] = start.walls
+    state.wall_active[env] = False
+    state.wall_active[env, :w] = True
+    state.time[env] = 0.0
+
+
+def rebuild_obstacles(state: WorldState) -> None:
+    """Recompute the RVO2 obstacle vertices from the walls of every env."""
+    state.obstacles = build_obstacles(state.walls, state.wall_active)

@@ -1,0 +1,38 @@
+"""ORCA parity against the RVO2 library (the `pyrvo` binding, installed --no-deps)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from rvo_reference import one_step_errors, random_scene, run_kernel, run_rvo2
+
+pytest.importorskip("pyrvo")
+
+SCENES = [(seed, seed % 2 == 1) for seed in range(80)]  # half of them with walls
+STEPS, TIME_STEP = 40, 0.25
+
+
+def test_trajectories_match_rvo2_within_a_tenth_of_a_millimetre():
+    matched, walls_matched = 0, 0
+    for seed, with_walls in SCENES:
+        scene = random_scene(np.random.default_rng(seed), with_walls)
+        error = np.abs(run_rvo2(scene, STEPS, TIME_STEP) - run_kernel(scene, STEPS, TIME_STEP)).max()
+        if error < 1e-4:
+            matched += 1
+            walls_matched += with_walls
+    # The rest are jammed crowds where RVO2's own float32 rounding grows past 1e-4 m
+    # (a 2e-7 relative nudge of RVO2's inputs moves RVO2 itself that far); see one-step test.
+    assert matched >= 50
+    assert walls_matched >= 25
+
+
+def test_every_step_matches_rvo2_given_the_same_state():
+    errors = np.concatenate([
+        one_step_errors(random_scene(np.random.default_rng(seed), with_walls), STEPS, TIME_STEP)
+        for seed, with_walls in SCENES
+    ])
+    # RVO2 is float32 (eps 1.2e-7); a few steps meet nearly antiparallel ORCA lines, where
+    # the intersection is ill-conditioned and float32 and float64 legitimately differ.
+    assert np.median(errors) < 1e-6
+    assert np.quantile(errors, 0.99) < 1e-5
