@@ -1,0 +1,102 @@
+"""Aggregate episode metrics into the field's table, with 95% confidence intervals."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from crowdnav.sim.metrics import EpisodeMetrics
+from crowdnav.sim.outcome import Outcome
+
+Z95 = 1.959963984540054  # two-sided 95% normal quantile
+
+
+@dataclass(frozen=True)
+class Estimate:
+    value: float
+    low: float
+    high: float
+
+    def as_dict(self) -> dict[str, float]:
+        return {"value": self.value, "ci95_low": self.low, "ci95_high": self.high}
+
+
+def rate(hits: int, n: int) -> Estimate:
+    """A proportion with its Wilson score interval."""
+    if n == 0:
+        return Estimate(math.nan, math.nan, math.nan)
+    p = hits / n
+    denom = 1 + Z95**2 / n
+    centre = (p + Z95**2 / (2 * n)) / denom
+    half = Z95 * math.sqrt(p * (1 - p) / n + Z95**2 / (4 * n * n)) / denom
+    return Estimate(p, max(0.0, centre - half), min(1.0, centre + half))
+
+
+def mean(values: np.ndarray) -> Estimate:
+    """A mean with a normal-approximation interval (NaN when there are no values)."""
+    values = np.asarray(values, dtype=float)
+    if values.size == 0:
+        return Estimate(math.nan, math.nan, math.nan)
+    m = float(values.mean())
+    half = Z95 * float(values.std(ddof=1)) / math.sqrt(values.size) if values.size > 1 else math.nan
+    return Estimate(m, m - half, m + half)
+
+
+def summarize(metrics: list[EpisodeMetrics]) -> dict[str, Estimate | int]:
+    """The evaluation table: rates over all episodes, time to goal and path length over successes,
+    discomfort over all steps (CrowdNav's 'frequency of being in danger')."""
+    n = len(metrics)
+    outcomes = np.array([m.outcome for m in metrics])
+    success = outcomes == Outcome.SUCCESS
+    steps = sum(m.steps for m in metrics)
+    close_steps = sum(m.discomfort_steps for m in metrics)
+    close_gaps = [m.discomfort_gap_sum for m in metrics]
+    return {
+        "episodes": n,
+        "success_rate": rate(int(success.sum()), n),
+        "collision_rate": rate(int((outcomes == Outcome.COLLISION).sum()), n),
+        "timeout_rate": rate(int((outcomes == Outcome.TIMEOUT).sum()), n),
+        "time_to_goal": mean(np.array([m.time for m in metrics])[success]),
+        "discounted_return": mean(np.array([m.discounted_return for m in metrics])),
+        "discomfort_frequency": rate(close_steps, steps),
+        "discomfort_min_gap": Estimate(sum(close_gaps) / close_steps, math.nan, math.nan) if close_steps
+        else Estimate(math.nan, math.nan, math.nan),
+        "path_length": mean(np.array([m.path_length for m in metrics])[success]),
+        "min_gap": mean(np.array([m.min_gap for m in metrics])),
+    }
+
+
+LABELS = {
+    "success_rate": "success rate",
+    "collision_rate": "collision rate",
+    "timeout_rate": "timeout rate",
+    "time_to_goal": "time to goal (s, successes)",
+    "discounted_return": "discounted return",
+    "discomfort_frequency": "discomfort frequency (gap < 0.2 m)",
+    "discomfort_min_gap": "mean gap in discomfort (m)",
+    "path_length": "path length (m, successes)",
+    "min_gap": "min distance to humans (m)",
+}
+
+
+def format_table(summary: dict[str, Estimate | int], title: str) -> str:
+    lines = [title, f"{'metric':<38}{'value':>10}   95% CI"]
+    for key, label in LABELS.items():
+        e = summary[key]
+        assert isinstance(e, Estimate)
+        ci = "" if math.isnan(e.low) else f"[{e.low:.3f}, {e.high:.3f}]"
+        lines.append(f"{label:<38}{e.value:>10.3f}   {ci}")
+    lines.append(f"{'episodes':<38}{summary['episodes']:>10d}")
+    return "\n".join(lines)
+
+
+def summary_json(summary: dict[str, Estimate | int]) -> dict:
+    """Flat values under the metric names, with intervals under 'ci95'."""
+    out: dict = {"episodes": summary["episodes"], "ci95": {}}
+    for key, e in summary.items():
+        if isinstance(e, Estimate):
+            out[key] = None if math.isnan(e.value) else e.value
+            out["ci95"][key] = [None if math.isnan(e.low) else e.low, None if math.isnan(e.high) else e.high]
+    return out

@@ -1,0 +1,117 @@
+"""Typed configuration of a crowd simulation: the only home of its defaults.
+
+Unknown keys and bad values raise `pydantic.ValidationError` naming the field; presets (YAML in
+`crowdnav/presets`) and the CLI only override these.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal, Union
+
+from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, PositiveInt
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class ORCAConfig(_Strict):
+    """ORCA humans (RVO2 parameters; distances in metres, horizons in seconds)."""
+
+    type: Literal["orca"] = "orca"
+    neighbor_dist: PositiveFloat = 10.0
+    max_neighbors: PositiveInt = 10
+    time_horizon: PositiveFloat = 5.0
+    time_horizon_obst: PositiveFloat = 5.0
+    radius_margin: float = Field(0.01, ge=0.0)
+
+
+class SocialForceConfig(_Strict):
+    """Social force (Helbing & Molnár 1995) with walking groups (Moussaïd et al. 2010).
+
+    Forces in m/s² per unit mass; distances in metres; times in seconds.
+    """
+
+    type: Literal["social_force"] = "social_force"
+    relaxation_time: PositiveFloat = 0.5  # tau: how fast walkers reach their desired velocity
+    repulsion_strength: PositiveFloat = 2.1  # V0 of the elliptical human-human potential
+    repulsion_range: PositiveFloat = 0.3  # sigma
+    step_time: PositiveFloat = 2.0  # delta t of the elliptical potential's step
+    wall_strength: PositiveFloat = 10.0  # U0
+    wall_range: PositiveFloat = 0.2  # R
+    fov_half_angle: float = Field(100.0, gt=0.0, le=180.0)  # degrees
+    out_of_view_factor: float = Field(0.5, ge=0.0, le=1.0)
+    max_speed_factor: PositiveFloat = 1.3  # speed cap = factor * v_pref
+    group_gaze: float = Field(4.0, ge=0.0)  # beta1
+    group_cohesion: float = Field(3.0, ge=0.0)  # beta2
+    group_repulsion: float = Field(1.0, ge=0.0)  # beta3
+    group_repulsion_dist: PositiveFloat = 0.55
+    group_vision_half_angle: float = Field(90.0, gt=0.0, le=180.0)  # degrees
+
+
+class LinearConfig(_Strict):
+    """Humans keep walking at v_pref straight toward their goals, ignoring everyone."""
+
+    type: Literal["linear"] = "linear"
+
+
+class StaticConfig(_Strict):
+    """Humans stand still."""
+
+    type: Literal["static"] = "static"
+
+
+HumanModelConfig = Annotated[
+    Union[ORCAConfig, SocialForceConfig, LinearConfig, StaticConfig], Field(discriminator="type")
+]
+
+
+class ScenarioConfig(_Strict):
+    """Which episodes are drawn. Sizes in metres, speeds in m/s."""
+
+    name: Literal["circle_crossing", "square_crossing", "mixed", "group_crossing", "corridor"] = "circle_crossing"
+    num_humans: int = Field(5, ge=0)
+    circle_radius: PositiveFloat = 4.0
+    square_width: PositiveFloat = 10.0
+    human_radius: PositiveFloat = 0.3
+    human_v_pref: PositiveFloat = 1.0
+    randomize_attributes: bool = False  # v_pref ~ U(0.5, 1.5), radius ~ U(0.3, 0.5), as CrowdNav
+    spawn_clearance: float = Field(0.2, ge=0.0)  # extra gap between sampled starts and goals
+    num_groups: int = Field(2, ge=0)  # group_crossing: groups of 2-4 among num_humans
+    corridor_length: PositiveFloat = 14.0
+    corridor_width: PositiveFloat = 4.0
+
+
+class RobotConfig(_Strict):
+    radius: PositiveFloat = 0.3
+    v_pref: PositiveFloat = 1.0
+    visible: bool = False  # do humans react to the robot
+    kinematics: Literal["holonomic", "unicycle"] = "holonomic"
+
+
+class RewardConfig(_Strict):
+    success: float = 1.0
+    collision: float = -0.25
+    discomfort_dist: float = Field(0.2, ge=0.0)
+    discomfort_factor: float = Field(0.5, ge=0.0)
+
+
+class SplitConfig(_Strict):
+    """Disjoint seed ranges: validation [0, val), test [val, val + test), train after that."""
+
+    val: PositiveInt = 100
+    test: PositiveInt = 500
+
+
+class SimConfig(_Strict):
+    """One crowd-navigation setting. Times in seconds."""
+
+    time_step: PositiveFloat = 0.25
+    time_limit: PositiveFloat | None = 24.0  # exact: an episode lasts at most this long
+    gamma: float = Field(0.9, gt=0.0, le=1.0)  # discount per second at v_pref, gamma ** (dt * v_pref)
+    scenario: ScenarioConfig = ScenarioConfig()
+    human_model: HumanModelConfig = ORCAConfig()
+    robot: RobotConfig = RobotConfig()
+    reward: RewardConfig = RewardConfig()
+    splits: SplitConfig = SplitConfig()
+    humans_regoal: bool = False  # a human who reaches its goal is given a new one

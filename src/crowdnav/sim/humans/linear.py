@@ -1,0 +1,23 @@
+"""Humans that ignore everyone: straight to the goal at v_pref, or standing still."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from crowdnav.sim.humans.base import preferred_velocity
+from crowdnav.sim.state import WorldState
+
+
+class LinearHumans:
+    """Walk straight at the preferred velocity (goal - position, clipped to v_pref)."""
+
+    def velocities(self, state: WorldState, time_step: float, running: np.ndarray) -> np.ndarray:
+        velocity = preferred_velocity(state.human_position, state.human_goal, state.human_v_pref)
+        return np.where(state.human_active[..., None], velocity, 0.0)
+
+
+class StaticHumans:
+    """Stand still."""
+
+    def velocities(self, state: WorldState, time_step: float, running: np.ndarray) -> np.ndarray:
+        return np.zeros_like(state.human_position)

@@ -1,0 +1,43 @@
+"""Robot kinematics: how an action becomes a velocity and a heading."""
+
+from __future__ import annotations
+
+from typing import Protocol
+
+import numpy as np
+
+
+class Kinematics(Protocol):
+    def apply(self, action: np.ndarray, heading: np.ndarray, v_pref: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Velocity (E, 2) m/s and heading (E,) rad after taking `action` (E, 2)."""
+        ...
+
+
+class Holonomic:
+    """Action (vx, vy) in m/s, speed capped at v_pref; heading follows the motion."""
+
+    def apply(self, action: np.ndarray, heading: np.ndarray, v_pref: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        speed = np.linalg.norm(action, axis=-1)
+        scale = np.where(speed > v_pref, v_pref / np.maximum(speed, 1e-12), 1.0)
+        velocity = action * scale[:, None]
+        moving = speed > 1e-9
+        new_heading = np.where(moving, np.arctan2(action[:, 1], action[:, 0]), heading)
+        return velocity, new_heading
+
+
+class Unicycle:
+    """Action (speed in m/s, rotation in rad): turn first, then drive along the new heading."""
+
+    def apply(self, action: np.ndarray, heading: np.ndarray, v_pref: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        speed = np.clip(action[:, 0], 0.0, v_pref)
+        new_heading = np.mod(heading + action[:, 1], 2 * np.pi)
+        velocity = np.stack([speed * np.cos(new_heading), speed * np.sin(new_heading)], axis=-1)
+        return velocity, new_heading
+
+
+def make_kinematics(name: str) -> Kinematics:
+    """'holonomic' or 'unicycle'."""
+    kinds = {"holonomic": Holonomic, "unicycle": Unicycle}
+    if name not in kinds:
+        raise ValueError(f"unknown kinematics {name!r}; choose one of {sorted(kinds)}")
+    return kinds[name]()

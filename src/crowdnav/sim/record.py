@@ -1,0 +1,87 @@
+"""What one finished episode looked like, step by step: the input of metrics and pictures."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from crowdnav.sim.outcome import Outcome
+
+
+@dataclass(frozen=True)
+class EpisodeRecord:
+    """One episode of T steps with N humans and W walls.
+
+    Shapes: robot_position, robot_velocity (T+1, 2); human_position, human_velocity (T+1, N, 2);
+    reward, min_gap, step_outcome (T,); human_radius, human_group (N,); walls (W, 4).
+    """
+
+    seed: int
+    time_step: float  # seconds
+    outcome: Outcome
+    robot_position: np.ndarray
+    robot_velocity: np.ndarray
+    robot_goal: np.ndarray
+    robot_radius: float
+    robot_v_pref: float
+    human_position: np.ndarray
+    human_velocity: np.ndarray
+    human_radius: np.ndarray
+    human_group: np.ndarray
+    walls: np.ndarray
+    reward: np.ndarray
+    min_gap: np.ndarray
+    step_outcome: np.ndarray
+
+    @property
+    def steps(self) -> int:
+        return int(self.reward.shape[0])
+
+    @property
+    def duration(self) -> float:
+        return self.steps * self.time_step
+
+    def to_arrays(self) -> dict[str, np.ndarray]:
+        return {
+            "seed": np.array(self.seed), "time_step": np.array(self.time_step),
+            "outcome": np.array(self.outcome.name.lower()),
+            "robot_position": self.robot_position, "robot_velocity": self.robot_velocity,
+            "robot_goal": self.robot_goal, "robot_radius": np.array(self.robot_radius),
+            "robot_v_pref": np.array(self.robot_v_pref),
+            "human_position": self.human_position, "human_velocity": self.human_velocity,
+            "human_radius": self.human_radius, "human_group": self.human_group, "walls": self.walls,
+            "reward": self.reward, "min_gap": self.min_gap, "step_outcome": self.step_outcome,
+        }
+
+
+def save_record(record: EpisodeRecord, path: str | Path) -> None:
+    """Write a record as .npz atomically (temporary file, then rename)."""
+    path = Path(path)
+    tmp = path.with_name(path.name + ".tmp.npz")
+    np.savez_compressed(tmp, **record.to_arrays())
+    tmp.replace(path)
+
+
+def load_record(path: str | Path) -> EpisodeRecord:
+    """Read a record written by `save_record`; raises ValueError naming what is missing."""
+    path = Path(path)
+    try:
+        data = np.load(path, allow_pickle=False)
+    except (OSError, ValueError) as err:
+        raise ValueError(f"{path} is not an episode record: {err}") from None
+    with data:
+        missing = [f for f in EpisodeRecord.__dataclass_fields__ if f not in data.files]
+        if missing:
+            raise ValueError(f"{path} is not an episode record: missing {missing}")
+        return EpisodeRecord(
+            seed=int(data["seed"]), time_step=float(data["time_step"]),
+            outcome=Outcome[str(data["outcome"]).upper()],
+            robot_position=data["robot_position"], robot_velocity=data["robot_velocity"],
+            robot_goal=data["robot_goal"], robot_radius=float(data["robot_radius"]),
+            robot_v_pref=float(data["robot_v_pref"]),
+            human_position=data["human_position"], human_velocity=data["human_velocity"],
+            human_radius=data["human_radius"], human_group=data["human_group"], walls=data["walls"],
+            reward=data["reward"], min_gap=data["min_gap"], step_outcome=data["step_outcome"],
+        )

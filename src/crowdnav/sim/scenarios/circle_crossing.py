@@ -1,0 +1,45 @@
+"""CrowdNav's circle crossing: humans start near a circle and walk to the antipodal point."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from crowdnav.sim.config import RobotConfig, ScenarioConfig
+from crowdnav.sim.scenarios.base import Placement, episode, human_attributes
+from crowdnav.sim.state import EpisodeStart
+
+
+def place_circle_crosser(rng: np.random.Generator, placement: Placement, radius: float, v_pref: float,
+                         circle_radius: float) -> None:
+    """Add one human on the circle with ±v_pref/2 noise in x and y, aiming at the antipode."""
+    while True:
+        angle = rng.random() * 2 * np.pi
+        noise = (rng.random(2) - 0.5) * v_pref
+        position = circle_radius * np.array([np.cos(angle), np.sin(angle)]) + noise
+        if placement.start_is_free(position, radius):
+            break
+    placement.add(position, -position, radius)
+
+
+class CircleCrossing:
+    """Robot from (0, -R) to (0, R); humans cross the circle of radius R (CrowdNav default 4 m)."""
+
+    max_walls = 0
+
+    def __init__(self, config: ScenarioConfig, robot: RobotConfig) -> None:
+        self.config, self.robot = config, robot
+        self.max_humans = config.num_humans
+
+    def sample(self, rng: np.random.Generator) -> EpisodeStart:
+        r = self.config.circle_radius
+        placement = Placement(np.array([0.0, -r]), np.array([0.0, r]), self.robot.radius, self.config.spawn_clearance)
+        v_prefs = []
+        for _ in range(self.config.num_humans):
+            radius, v_pref = human_attributes(rng, self.config)
+            place_circle_crosser(rng, placement, radius, v_pref, r)
+            v_prefs.append(v_pref)
+        return episode(placement, v_prefs, self.robot, np.pi / 2)
+
+    def new_goal(self, rng: np.random.Generator, position: np.ndarray) -> np.ndarray:
+        angle = rng.random() * 2 * np.pi
+        return self.config.circle_radius * np.array([np.cos(angle), np.sin(angle)])

@@ -1,0 +1,65 @@
+"""Groups of 2-4 people walking abreast across the robot's path, plus lone circle crossers."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from crowdnav.sim.config import RobotConfig, ScenarioConfig
+from crowdnav.sim.scenarios.base import Placement, episode, human_attributes
+from crowdnav.sim.scenarios.circle_crossing import place_circle_crosser
+from crowdnav.sim.state import EpisodeStart
+
+MEMBER_GAP = 0.3  # metres between neighbouring members' surfaces when walking abreast
+
+
+def group_sizes(rng: np.random.Generator, num_groups: int, num_humans: int) -> list[int]:
+    """Sizes 2-4 for each group, shrunk (never below 2) until they fit in num_humans."""
+    sizes = [int(s) for s in rng.integers(2, 5, num_groups)]
+    while sum(sizes) > num_humans:
+        sizes[int(np.argmax(sizes))] -= 1
+    return sizes
+
+
+class GroupCrossing:
+    """Each group's centre starts near the circle and heads for the antipode, members side by side."""
+
+    max_walls = 0
+
+    def __init__(self, config: ScenarioConfig, robot: RobotConfig) -> None:
+        if config.num_humans < 2 * config.num_groups:
+            raise ValueError(
+                f"scenario.num_humans={config.num_humans} is too few for scenario.num_groups="
+                f"{config.num_groups} groups of at least 2")
+        self.config, self.robot = config, robot
+        self.max_humans = config.num_humans
+
+    def sample(self, rng: np.random.Generator) -> EpisodeStart:
+        c = self.config
+        r = c.circle_radius
+        placement = Placement(np.array([0.0, -r]), np.array([0.0, r]), self.robot.radius, c.spawn_clearance)
+        v_prefs: list[float] = []
+        groups: list[int] = []
+        for gid, size in enumerate(group_sizes(rng, c.num_groups, c.num_humans)):
+            radius, v_pref = human_attributes(rng, c)
+            while True:
+                angle = rng.random() * 2 * np.pi
+                centre = r * np.array([np.cos(angle), np.sin(angle)]) + (rng.random(2) - 0.5) * v_pref
+                across = np.array([-np.sin(angle), np.cos(angle)])
+                offsets = (np.arange(size) - (size - 1) / 2) * (2 * radius + MEMBER_GAP)
+                starts = centre + offsets[:, None] * across
+                goals = -centre + offsets[:, None] * across
+                if all(placement.start_is_free(s, radius) for s in starts):
+                    break
+            for start, goal in zip(starts, goals):
+                placement.add(start, goal, radius)
+                v_prefs.append(v_pref)  # a group walks at one pace
+                groups.append(gid)
+        for _ in range(c.num_humans - len(groups)):
+            radius, v_pref = human_attributes(rng, c)
+            place_circle_crosser(rng, placement, radius, v_pref, r)
+            v_prefs.append(v_pref)
+            groups.append(-1)
+        return episode(placement, v_prefs, self.robot, np.pi / 2, groups=groups)
+
+    def new_goal(self, rng: np.random.Generator, position: np.ndarray) -> np.ndarray:
+        return -position.copy()

@@ -1,0 +1,54 @@
+"""CrowdNav's mixed training scenario: sometimes a few standing humans, mostly a few walkers."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from crowdnav.sim.config import RobotConfig, ScenarioConfig
+from crowdnav.sim.scenarios.base import Placement, episode, human_attributes
+from crowdnav.sim.scenarios.circle_crossing import place_circle_crosser
+from crowdnav.sim.scenarios.square_crossing import place_square_crosser
+from crowdnav.sim.state import EpisodeStart
+
+# CrowdNav's distributions of the human count (crowd_sim.py, rule 'mixed').
+STATIC_COUNTS = {0: 0.05, 1: 0.2, 2: 0.2, 3: 0.3, 4: 0.1, 5: 0.15}
+DYNAMIC_COUNTS = {1: 0.3, 2: 0.3, 3: 0.2, 4: 0.1, 5: 0.1}
+STATIC_SHARE = 0.2
+STATIC_AREA = (4.0, 8.0)  # width, height in metres
+
+
+class Mixed:
+    """With probability 0.2, 0-5 humans stand in a 4 x 8 m area; else 1-5 walk (2 circle, rest square)."""
+
+    max_walls = 0
+    max_humans = 5
+
+    def __init__(self, config: ScenarioConfig, robot: RobotConfig) -> None:
+        self.config, self.robot = config, robot
+
+    def sample(self, rng: np.random.Generator) -> EpisodeStart:
+        r = self.config.circle_radius
+        placement = Placement(np.array([0.0, -r]), np.array([0.0, r]), self.robot.radius, self.config.spawn_clearance)
+        static = rng.random() < STATIC_SHARE
+        counts = STATIC_COUNTS if static else DYNAMIC_COUNTS
+        num = int(rng.choice(list(counts), p=list(counts.values())))
+        v_prefs = []
+        for i in range(num):
+            radius, v_pref = human_attributes(rng, self.config)
+            if static:
+                width, height = STATIC_AREA
+                sign = -1.0 if rng.random() > 0.5 else 1.0
+                while True:
+                    position = np.array([rng.random() * width * 0.5 * sign, (rng.random() - 0.5) * height])
+                    if placement.start_is_free(position, radius):
+                        break
+                placement.add(position, position, radius)
+            elif i < 2:
+                place_circle_crosser(rng, placement, radius, v_pref, r)
+            else:
+                place_square_crosser(rng, placement, radius, self.config.square_width)
+            v_prefs.append(v_pref)
+        return episode(placement, v_prefs, self.robot, np.pi / 2)
+
+    def new_goal(self, rng: np.random.Generator, position: np.ndarray) -> np.ndarray:
+        return position.copy()

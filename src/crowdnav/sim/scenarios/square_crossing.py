@@ -1,0 +1,48 @@
+"""CrowdNav's square crossing: humans start on one half of a square and cross to the other."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from crowdnav.sim.config import RobotConfig, ScenarioConfig
+from crowdnav.sim.scenarios.base import Placement, episode, human_attributes
+from crowdnav.sim.state import EpisodeStart
+
+
+def place_square_crosser(rng: np.random.Generator, placement: Placement, radius: float, width: float) -> None:
+    """Add one human starting in a random half of the square, with a goal in the other half."""
+    sign = -1.0 if rng.random() > 0.5 else 1.0
+    while True:
+        position = np.array([rng.random() * width * 0.5 * sign, (rng.random() - 0.5) * width])
+        if placement.start_is_free(position, radius):
+            break
+    while True:
+        goal = np.array([rng.random() * width * 0.5 * -sign, (rng.random() - 0.5) * width])
+        if placement.goal_is_free(goal, radius):
+            break
+    placement.add(position, goal, radius)
+
+
+class SquareCrossing:
+    """Robot from (0, -R) to (0, R) (R = circle_radius); humans cross a square of side `square_width`."""
+
+    max_walls = 0
+
+    def __init__(self, config: ScenarioConfig, robot: RobotConfig) -> None:
+        self.config, self.robot = config, robot
+        self.max_humans = config.num_humans
+
+    def sample(self, rng: np.random.Generator) -> EpisodeStart:
+        r = self.config.circle_radius
+        placement = Placement(np.array([0.0, -r]), np.array([0.0, r]), self.robot.radius, self.config.spawn_clearance)
+        v_prefs = []
+        for _ in range(self.config.num_humans):
+            radius, v_pref = human_attributes(rng, self.config)
+            place_square_crosser(rng, placement, radius, self.config.square_width)
+            v_prefs.append(v_pref)
+        return episode(placement, v_prefs, self.robot, np.pi / 2)
+
+    def new_goal(self, rng: np.random.Generator, position: np.ndarray) -> np.ndarray:
+        width = self.config.square_width
+        sign = -np.sign(position[0]) or 1.0
+        return np.array([rng.random() * width * 0.5 * sign, (rng.random() - 0.5) * width])
