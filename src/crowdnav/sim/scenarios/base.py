@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Protocol
+from typing import Callable, Protocol, TypeVar
 
 import numpy as np
 
@@ -23,6 +23,20 @@ class Scenario(Protocol):
     def new_goal(self, rng: np.random.Generator, position: np.ndarray) -> np.ndarray:
         """A fresh goal (2,) for a human at `position` (2,) that reached its goal."""
         ...
+
+
+MAX_ATTEMPTS = 10_000
+T = TypeVar("T")
+
+
+def rejection_sample(draw: Callable[[], T], accept: Callable[[T], bool], what: str) -> T:
+    """Draw until `accept` holds; a crowd that cannot fit raises instead of looping forever."""
+    for _ in range(MAX_ATTEMPTS):
+        value = draw()
+        if accept(value):
+            return value
+    raise ValueError(f"could not place {what} after {MAX_ATTEMPTS} tries: the scene is too crowded "
+                     "for its size (use fewer humans or a larger scenario)")
 
 
 class Placement:

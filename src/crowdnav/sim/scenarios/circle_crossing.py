@@ -5,19 +5,19 @@ from __future__ import annotations
 import numpy as np
 
 from crowdnav.sim.config import RobotConfig, ScenarioConfig
-from crowdnav.sim.scenarios.base import Placement, episode, human_attributes
+from crowdnav.sim.scenarios.base import Placement, episode, human_attributes, rejection_sample
 from crowdnav.sim.state import EpisodeStart
 
 
 def place_circle_crosser(rng: np.random.Generator, placement: Placement, radius: float, v_pref: float,
                          circle_radius: float) -> None:
     """Add one human on the circle with ±v_pref/2 noise in x and y, aiming at the antipode."""
-    while True:
+    def draw() -> np.ndarray:
         angle = rng.random() * 2 * np.pi
         noise = (rng.random(2) - 0.5) * v_pref
-        position = circle_radius * np.array([np.cos(angle), np.sin(angle)]) + noise
-        if placement.start_is_free(position, radius):
-            break
+        return circle_radius * np.array([np.cos(angle), np.sin(angle)]) + noise
+
+    position = rejection_sample(draw, lambda p: placement.start_is_free(p, radius), "a circle crosser")
     placement.add(position, -position, radius)
 
 

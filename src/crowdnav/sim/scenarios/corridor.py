@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from crowdnav.sim.config import RobotConfig, ScenarioConfig
-from crowdnav.sim.scenarios.base import Placement, episode, human_attributes
+from crowdnav.sim.scenarios.base import Placement, episode, human_attributes, rejection_sample
 from crowdnav.sim.state import EpisodeStart
 
 END_MARGIN = 1.0  # metres between a corridor end and the starts/goals near it
@@ -37,10 +37,8 @@ class Corridor:
         v_prefs = []
         for _ in range(c.num_humans):
             radius, v_pref = human_attributes(rng, c)
-            while True:
-                position = np.array([(rng.random() * 2 - 1) * end, self._lane(rng, radius)])
-                if placement.start_is_free(position, radius):
-                    break
+            position = rejection_sample(lambda: np.array([(rng.random() * 2 - 1) * end, self._lane(rng, radius)]),
+                                        lambda p: placement.start_is_free(p, radius), "a corridor walker")
             heading = -1.0 if rng.random() < 0.5 else 1.0
             placement.add(position, np.array([heading * end, self._lane(rng, radius)]), radius)
             v_prefs.append(v_pref)

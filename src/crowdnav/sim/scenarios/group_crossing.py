@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from crowdnav.sim.config import RobotConfig, ScenarioConfig
-from crowdnav.sim.scenarios.base import Placement, episode, human_attributes
+from crowdnav.sim.scenarios.base import Placement, episode, human_attributes, rejection_sample
 from crowdnav.sim.scenarios.circle_crossing import place_circle_crosser
 from crowdnav.sim.state import EpisodeStart
 
@@ -41,15 +41,16 @@ class GroupCrossing:
         groups: list[int] = []
         for gid, size in enumerate(group_sizes(rng, c.num_groups, c.num_humans)):
             radius, v_pref = human_attributes(rng, c)
-            while True:
+            offsets = (np.arange(size) - (size - 1) / 2) * (2 * radius + MEMBER_GAP)
+
+            def draw() -> tuple[np.ndarray, np.ndarray]:
                 angle = rng.random() * 2 * np.pi
                 centre = r * np.array([np.cos(angle), np.sin(angle)]) + (rng.random(2) - 0.5) * v_pref
                 across = np.array([-np.sin(angle), np.cos(angle)])
-                offsets = (np.arange(size) - (size - 1) / 2) * (2 * radius + MEMBER_GAP)
-                starts = centre + offsets[:, None] * across
-                goals = -centre + offsets[:, None] * across
-                if all(placement.start_is_free(s, radius) for s in starts):
-                    break
+                return centre + offsets[:, None] * across, -centre + offsets[:, None] * across
+
+            starts, goals = rejection_sample(
+                draw, lambda sg: all(placement.start_is_free(s, radius) for s in sg[0]), f"group {gid}")
             for start, goal in zip(starts, goals):
                 placement.add(start, goal, radius)
                 v_prefs.append(v_pref)  # a group walks at one pace

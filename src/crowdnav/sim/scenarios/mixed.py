@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from crowdnav.sim.config import RobotConfig, ScenarioConfig
-from crowdnav.sim.scenarios.base import Placement, episode, human_attributes
+from crowdnav.sim.scenarios.base import Placement, episode, human_attributes, rejection_sample
 from crowdnav.sim.scenarios.circle_crossing import place_circle_crosser
 from crowdnav.sim.scenarios.square_crossing import place_square_crosser
 from crowdnav.sim.state import EpisodeStart
@@ -38,10 +38,9 @@ class Mixed:
             if static:
                 width, height = STATIC_AREA
                 sign = -1.0 if rng.random() > 0.5 else 1.0
-                while True:
-                    position = np.array([rng.random() * width * 0.5 * sign, (rng.random() - 0.5) * height])
-                    if placement.start_is_free(position, radius):
-                        break
+                position = rejection_sample(
+                    lambda: np.array([rng.random() * width * 0.5 * sign, (rng.random() - 0.5) * height]),
+                    lambda p: placement.start_is_free(p, radius), "a standing human")
                 placement.add(position, position, radius)
             elif i < 2:
                 place_circle_crosser(rng, placement, radius, v_pref, r)

@@ -5,21 +5,18 @@ from __future__ import annotations
 import numpy as np
 
 from crowdnav.sim.config import RobotConfig, ScenarioConfig
-from crowdnav.sim.scenarios.base import Placement, episode, human_attributes
+from crowdnav.sim.scenarios.base import Placement, episode, human_attributes, rejection_sample
 from crowdnav.sim.state import EpisodeStart
 
 
 def place_square_crosser(rng: np.random.Generator, placement: Placement, radius: float, width: float) -> None:
     """Add one human starting in a random half of the square, with a goal in the other half."""
     sign = -1.0 if rng.random() > 0.5 else 1.0
-    while True:
-        position = np.array([rng.random() * width * 0.5 * sign, (rng.random() - 0.5) * width])
-        if placement.start_is_free(position, radius):
-            break
-    while True:
-        goal = np.array([rng.random() * width * 0.5 * -sign, (rng.random() - 0.5) * width])
-        if placement.goal_is_free(goal, radius):
-            break
+    def draw(side: float) -> np.ndarray:
+        return np.array([rng.random() * width * 0.5 * side, (rng.random() - 0.5) * width])
+
+    position = rejection_sample(lambda: draw(sign), lambda p: placement.start_is_free(p, radius), "a square crosser")
+    goal = rejection_sample(lambda: draw(-sign), lambda g: placement.goal_is_free(g, radius), "a square crosser's goal")
     placement.add(position, goal, radius)
 
 

@@ -1,0 +1,195 @@
+"""The `crowdnav` command: evaluate policies, replay scenario files, render episodes."""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import sys
+from pathlib import Path
+
+import numpy as np
+
+EXIT_USAGE = 2
+
+
+def _fail(message: str) -> int:
+    print(f"crowdnav: error: {message}", file=sys.stderr)
+    return EXIT_USAGE
+
+
+def cmd_evaluate(args: argparse.Namespace) -> int:
+    from crowdnav.evaluation.artifacts import write_csv_atomic, write_json_atomic, write_run_metadata
+    from crowdnav.evaluation.runner import run_episodes
+    from crowdnav.evaluation.summary import format_table, summarize, summary_json
+    from crowdnav.policies import make_policy
+    from crowdnav.presets import ConfigError, load_preset, parse_override
+    from crowdnav.sim.metrics import episode_metrics
+    from crowdnav.sim.record import save_record
+    from crowdnav.sim.splits import case_seed, split_size
+
+    try:
+        overrides = dict(parse_override(text) for text in args.set)
+        if args.visible is not None:
+            overrides["robot.visible"] = args.visible
+        if args.humans is not None:
+            overrides["scenario.num_humans"] = args.humans
+        if args.scenario is not None:
+            overrides["scenario.name"] = args.scenario
+        config = load_preset(args.preset, overrides)
+        size = split_size(config.splits, args.split)
+        episodes = args.episodes if args.episodes is not None else (size or 500)
+        if episodes < 1:
+            raise ConfigError(f"--episodes must be at least 1, got {episodes}")
+        if size is not None and episodes > size:
+            raise ConfigError(f"--episodes {episodes} exceeds the {args.split} split's {size} cases")
+        seeds = [case_seed(config.splits, args.split, k) for k in range(episodes)]
+        make_policy(args.policy, config, args.safety_space)  # fail fast on a bad name
+    except ValueError as err:
+        return _fail(str(err))
+
+    if args.batch_size < 1:
+        return _fail(f"--batch-size must be at least 1, got {args.batch_size}")
+    try:
+        records = run_episodes(config, lambda: make_policy(args.policy, config, args.safety_space), seeds,
+                               batch_size=args.batch_size, progress=not args.quiet)
+    except ValueError as err:  # e.g. a crowd that does not fit its scenario
+        return _fail(str(err))
+    metrics = [episode_metrics(r, config.gamma, config.reward.discomfort_dist) for r in records]
+    summary = summarize(metrics)
+    visibility = "visible" if config.robot.visible else "invisible"
+    title = (f"{args.policy} on {args.preset} ({config.scenario.name}, {config.scenario.num_humans} humans, "
+             f"{visibility} robot), {args.split} split")
+    print(format_table(summary, title))
+    if args.out:
+        out = Path(args.out)
+        result = summary_json(summary)
+        result.update(policy=args.policy, preset=args.preset, split=args.split)
+        write_json_atomic(out / "summary.json", result)
+        write_csv_atomic(out / "episodes.csv", [
+            {"seed": r.seed, "outcome": m.outcome.name.lower(), "time": m.time,
+             "discounted_return": m.discounted_return, "discomfort_steps": m.discomfort_steps,
+             "steps": m.steps, "path_length": m.path_length, "min_gap": m.min_gap}
+            for r, m in zip(records, metrics)])
+        (out / "episodes").mkdir(parents=True, exist_ok=True)
+        for r in records:
+            save_record(r, out / "episodes" / f"episode_{r.seed}.npz")
+        write_run_metadata(out, config, {"command": "evaluate", "policy": args.policy, "split": args.split,
+                                         "episodes": episodes, "safety_space": args.safety_space})
+        print(f"wrote {out / 'summary.json'}, {out / 'episodes.csv'} and {len(records)} records in {out / 'episodes'}")
+    return 0
+
+
+def cmd_simulate(args: argparse.Namespace) -> int:
+    from crowdnav.evaluation.replay import replay
+    from crowdnav.sim.scenarios.file_scenario import ScenarioFileError, load_scenario_file
+
+    if args.steps < 0:
+        return _fail(f"--steps must be non-negative, got {args.steps}")
+    try:
+        spec = load_scenario_file(args.file)
+    except ScenarioFileError as err:
+        return _fail(str(err))
+    result = replay(spec, args.steps)
+    out = Path(args.out)
+    arrays = {"positions": result.positions, "velocities": result.velocities}
+    if result.outcome is not None:
+        arrays["outcome"] = np.array(result.outcome)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_name(out.name + ".tmp.npz")
+    np.savez(tmp, **arrays)
+    tmp.replace(out)
+    steps = result.positions.shape[0] - 1
+    ending = f", outcome {result.outcome}" if result.outcome is not None else ""
+    print(f"wrote {out}: {steps} steps of {result.positions.shape[1]} agents{ending}")
+    return 0
+
+
+def cmd_render(args: argparse.Namespace) -> int:
+    from crowdnav.sim.record import load_record
+    from crowdnav.viz.animation import animate
+    from crowdnav.viz.trajectory import plot_trajectories
+
+    source = Path(args.record)
+    if source.is_dir():
+        source = source / "episodes" / f"episode_{args.episode}.npz" if args.episode is not None else source
+        if source.is_dir():
+            return _fail(f"{args.record} is a directory: pass --episode SEED to pick a record from it")
+    try:
+        record = load_record(source)
+    except (ValueError, FileNotFoundError) as err:
+        return _fail(str(err))
+    out = Path(args.out) if args.out else source.with_suffix("")
+    written = []
+    if args.format in ("png", "all"):
+        written.append(plot_trajectories(record, out.with_suffix(".png")))
+    if args.format in ("mp4", "all"):
+        written.append(animate(record, out.with_suffix(".mp4")))
+    if args.format == "gif":
+        written.append(animate(record, out.with_suffix(".gif")))
+    print("wrote " + ", ".join(str(p) for p in written))
+    return 0
+
+
+def cmd_presets(args: argparse.Namespace) -> int:
+    from crowdnav.presets import load_preset, preset_names
+
+    for name in preset_names():
+        c = load_preset(name)
+        print(f"{name:<18}{c.scenario.name:<18}{c.scenario.num_humans:>3} humans  {c.human_model.type:<13}"
+              f"robot {'visible' if c.robot.visible else 'invisible'}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    from crowdnav.policies import POLICY_NAMES
+    from crowdnav.sim.scenarios import SCENARIOS
+    from crowdnav.sim.splits import SPLITS
+
+    parser = argparse.ArgumentParser(prog="crowdnav", description=__doc__)
+    parser.add_argument("-v", "--verbose", action="store_true", help="log at INFO level")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    ev = sub.add_parser("evaluate", help="run a policy over a seeded split and print the metrics table")
+    ev.add_argument("--policy", default="orca", choices=POLICY_NAMES)
+    ev.add_argument("--preset", default="crowdnav", help="see `crowdnav presets`")
+    ev.add_argument("--split", default="test", choices=SPLITS)
+    ev.add_argument("--episodes", type=int, default=None, help="first N cases of the split (default: all)")
+    vis = ev.add_mutually_exclusive_group()
+    vis.add_argument("--visible", dest="visible", action="store_true", default=None, help="humans see the robot")
+    vis.add_argument("--invisible", dest="visible", action="store_false", help="humans ignore the robot")
+    ev.add_argument("--humans", type=int, default=None, help="number of humans")
+    ev.add_argument("--scenario", default=None, choices=sorted(SCENARIOS))
+    ev.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="override any config field, e.g. --set scenario.circle_radius=5")
+    ev.add_argument("--safety-space", type=float, default=0.0, help="ORCA robot's extra radius (m)")
+    ev.add_argument("--batch-size", type=int, default=100, help="envs stepped together")
+    ev.add_argument("--out", default=None, help="directory for summary.json, episodes.csv and records")
+    ev.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    ev.set_defaults(func=cmd_evaluate)
+
+    sim = sub.add_parser("simulate", help="replay one episode described in a YAML or JSON scenario file")
+    sim.add_argument("file")
+    sim.add_argument("--steps", type=int, required=True)
+    sim.add_argument("--out", required=True, help="output .npz with positions, velocities (and outcome)")
+    sim.set_defaults(func=cmd_simulate)
+
+    ren = sub.add_parser("render", help="draw an episode record as PNG and MP4 (GIF without ffmpeg)")
+    ren.add_argument("record", help="an episode .npz, or an evaluate --out directory with --episode")
+    ren.add_argument("--episode", type=int, default=None, help="seed of the episode in an --out directory")
+    ren.add_argument("--format", default="all", choices=("png", "mp4", "gif", "all"))
+    ren.add_argument("--out", default=None, help="output path without suffix (default: beside the record)")
+    ren.set_defaults(func=cmd_render)
+
+    pre = sub.add_parser("presets", help="list the shipped presets")
+    pre.set_defaults(func=cmd_presets)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING, format="%(levelname)s %(message)s")
+    return args.func(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

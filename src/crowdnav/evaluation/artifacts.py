@@ -1,0 +1,59 @@
+"""Writing results: atomic files, resolved config, package version and git revision."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import os
+import subprocess
+import tempfile
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+import crowdnav
+from crowdnav.sim.config import SimConfig
+
+
+def write_text_atomic(path: str | Path, text: str) -> Path:
+    """Write to a temporary file beside `path`, then rename over it."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    with os.fdopen(fd, "w") as f:
+        f.write(text)
+    os.replace(tmp, path)
+    return path
+
+
+def write_json_atomic(path: str | Path, data: Any) -> Path:
+    return write_text_atomic(path, json.dumps(data, indent=2) + "\n")
+
+
+def write_csv_atomic(path: str | Path, rows: list[dict[str, Any]]) -> Path:
+    buffer = io.StringIO()
+    if rows:
+        writer = csv.DictWriter(buffer, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    return write_text_atomic(path, buffer.getvalue())
+
+
+def git_revision() -> str:
+    """The git commit of the installed source tree, or 'unknown' outside a checkout."""
+    try:
+        out = subprocess.run(["git", "rev-parse", "HEAD"], cwd=Path(crowdnav.__file__).parent,
+                             capture_output=True, text=True, timeout=5)
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+    return out.stdout.strip() if out.returncode == 0 else "unknown"
+
+
+def write_run_metadata(out_dir: str | Path, config: SimConfig, extra: dict[str, Any]) -> None:
+    """config.yaml (the resolved setting) and run.json (version, git revision, command options)."""
+    out_dir = Path(out_dir)
+    write_text_atomic(out_dir / "config.yaml", yaml.safe_dump(config.model_dump(mode="json"), sort_keys=False))
+    write_json_atomic(out_dir / "run.json", {"crowdnav_version": crowdnav.__version__,
+                                             "git_revision": git_revision(), **extra})

@@ -1,0 +1,119 @@
+"""One episode described exactly in a YAML or JSON file, for replay without code."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, ValidationError
+
+from crowdnav.sim.config import HumanModelConfig, ORCAConfig, RobotConfig, ScenarioConfig, SimConfig
+from crowdnav.sim.state import EpisodeStart
+
+Vec2 = tuple[float, float]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class HumanSpec(_Strict):
+    position: Vec2
+    goal: Vec2
+    velocity: Vec2 = (0.0, 0.0)
+    radius: PositiveFloat = 0.3
+    v_pref: PositiveFloat = 1.0
+    group: int = Field(-1, ge=-1)
+
+
+class RobotSpec(_Strict):
+    position: Vec2
+    goal: Vec2
+    radius: PositiveFloat = 0.3
+    v_pref: PositiveFloat = 1.0
+    visible: bool = False
+    policy: Literal["orca", "social_force", "linear"] = "orca"
+
+
+class ScenarioFile(_Strict):
+    """Times in seconds, lengths in metres. Without `time_limit` the replay runs exactly --steps."""
+
+    time_step: PositiveFloat = 0.25
+    time_limit: PositiveFloat | None = None
+    human_model: HumanModelConfig = ORCAConfig()
+    humans: list[HumanSpec] = []
+    robot: RobotSpec | None = None
+    obstacles: list[tuple[float, float, float, float]] = []
+
+    def sim_config(self) -> SimConfig:
+        """The simulation setting this file implies (its scenario is replaced by `FixedScenario`)."""
+        robot = self.robot or RobotSpec(position=(0.0, 0.0), goal=(0.0, 0.0))
+        return SimConfig(
+            time_step=self.time_step, time_limit=self.time_limit, human_model=self.human_model,
+            scenario=ScenarioConfig(num_humans=len(self.humans)),
+            robot=RobotConfig(radius=robot.radius, v_pref=robot.v_pref, visible=robot.visible),
+        )
+
+    def episode_start(self) -> EpisodeStart:
+        h = self.humans
+        robot = self.robot or RobotSpec(position=(0.0, 0.0), goal=(0.0, 0.0))
+        return EpisodeStart(
+            human_position=np.array([x.position for x in h], dtype=float).reshape(-1, 2),
+            human_goal=np.array([x.goal for x in h], dtype=float).reshape(-1, 2),
+            human_velocity=np.array([x.velocity for x in h], dtype=float).reshape(-1, 2),
+            human_radius=np.array([x.radius for x in h], dtype=float),
+            human_v_pref=np.array([x.v_pref for x in h], dtype=float),
+            human_group=np.array([x.group for x in h], dtype=np.int64),
+            robot_position=np.array(robot.position, dtype=float),
+            robot_goal=np.array(robot.goal, dtype=float),
+            robot_radius=robot.radius,
+            robot_v_pref=robot.v_pref,
+            robot_heading=float(np.arctan2(robot.goal[1] - robot.position[1], robot.goal[0] - robot.position[0])),
+            walls=np.array(self.obstacles, dtype=float).reshape(-1, 4),
+        )
+
+
+class ScenarioFileError(ValueError):
+    """A scenario file that cannot be read or does not describe an episode."""
+
+
+def load_scenario_file(path: str | Path) -> ScenarioFile:
+    """Parse and validate a scenario file (.yaml, .yml or .json)."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as err:
+        raise ScenarioFileError(f"cannot read scenario file {path}: {err.strerror}") from None
+    try:
+        data = json.loads(text) if path.suffix == ".json" else yaml.safe_load(text)
+    except (json.JSONDecodeError, yaml.YAMLError) as err:
+        raise ScenarioFileError(f"{path} is not valid {'JSON' if path.suffix == '.json' else 'YAML'}: {err}") from None
+    if not isinstance(data, dict):
+        raise ScenarioFileError(f"{path}: expected a mapping of fields at the top level")
+    try:
+        spec = ScenarioFile.model_validate(data)
+    except ValidationError as err:
+        problems = "; ".join(f"{'.'.join(str(p) for p in e['loc'])}: {e['msg']}" for e in err.errors())
+        raise ScenarioFileError(f"{path}: {problems}") from None
+    for k, (x1, y1, x2, y2) in enumerate(spec.obstacles):
+        if x1 == x2 and y1 == y2:
+            raise ScenarioFileError(f"{path}: obstacles.{k}: wall segment has zero length")
+    return spec
+
+
+class FixedScenario:
+    """A Scenario that always returns the same episode (e.g. one read from a file)."""
+
+    def __init__(self, start: EpisodeStart) -> None:
+        self.start = start
+        self.max_humans = start.num_humans
+        self.max_walls = int(start.walls.shape[0])
+
+    def sample(self, rng: np.random.Generator) -> EpisodeStart:
+        return self.start
+
+    def new_goal(self, rng: np.random.Generator, position: np.ndarray) -> np.ndarray:
+        return position.copy()

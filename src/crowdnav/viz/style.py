@@ -1,0 +1,37 @@
+"""Colours and scene bounds shared by the pictures."""
+
+from __future__ import annotations
+
+import numpy as np
+from matplotlib import colormaps
+
+from crowdnav.sim.record import EpisodeRecord
+
+ROBOT_COLOR = "#d62728"
+GOAL_COLOR = "#d62728"
+WALL_COLOR = "#333333"
+
+
+def human_colors(record: EpisodeRecord) -> list:
+    """One colour per human: members of a group share their group's colour (strong tab10 tones),
+    lone walkers each get their own muted tone."""
+    groups, lone = colormaps["tab10"], colormaps["Set2"]
+    colors, lone_count = [], 0
+    for gid in record.human_group:
+        if gid >= 0:
+            colors.append(groups(int(gid) % 10))
+        else:
+            colors.append(lone(lone_count % 8))
+            lone_count += 1
+    return colors
+
+
+def scene_bounds(record: EpisodeRecord, margin: float = 1.0) -> tuple[float, float, float, float]:
+    points = [record.robot_position, record.robot_goal[None]]
+    if record.human_position.size:
+        points.append(record.human_position.reshape(-1, 2))
+    if record.walls.size:
+        points.append(record.walls.reshape(-1, 2))
+    xy = np.concatenate(points)
+    (x0, y0), (x1, y1) = xy.min(axis=0) - margin, xy.max(axis=0) + margin
+    return float(x0), float(x1), float(y0), float(y1)

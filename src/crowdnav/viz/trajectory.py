@@ -1,0 +1,52 @@
+"""A still picture of a whole episode: everyone's path, with time stamps."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.patches import Circle  # noqa: E402
+
+from crowdnav.sim.record import EpisodeRecord  # noqa: E402
+from crowdnav.viz.style import GOAL_COLOR, ROBOT_COLOR, WALL_COLOR, human_colors, scene_bounds  # noqa: E402
+
+
+def plot_trajectories(record: EpisodeRecord, path: str | Path, stamp_every: float = 2.0) -> Path:
+    """Save a PNG of the episode; discs mark positions every `stamp_every` seconds, labelled with the time."""
+    path = Path(path)
+    fig, ax = plt.subplots(figsize=(7, 7))
+    x0, x1, y0, y1 = scene_bounds(record)
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    for x1_, y1_, x2_, y2_ in record.walls:
+        ax.plot([x1_, x2_], [y1_, y2_], color=WALL_COLOR, linewidth=4, solid_capstyle="round")
+    every = max(1, round(stamp_every / record.time_step))
+    stamps = range(0, record.robot_position.shape[0], every)
+    for i, color in enumerate(human_colors(record)):
+        track = record.human_position[:, i]
+        ax.plot(track[:, 0], track[:, 1], color=color, linewidth=1, alpha=0.8)
+        for t in stamps:
+            ax.add_patch(Circle(track[t], record.human_radius[i], fill=False, color=color, alpha=0.6))
+        ax.add_patch(Circle(track[-1], record.human_radius[i], color=color, alpha=0.8))
+    robot = record.robot_position
+    ax.plot(robot[:, 0], robot[:, 1], color=ROBOT_COLOR, linewidth=2, label="robot")
+    for t in stamps:
+        ax.add_patch(Circle(robot[t], record.robot_radius, color=ROBOT_COLOR, alpha=0.35))
+        ax.text(robot[t, 0], robot[t, 1], f"{t * record.time_step:.0f}s", fontsize=7, ha="center", va="center")
+    ax.add_patch(Circle(robot[-1], record.robot_radius, color=ROBOT_COLOR, alpha=0.9))
+    if record.outcome.name == "COLLISION":
+        ax.plot(*robot[-1], marker="x", markersize=14, color="black", linestyle="none", label="collision")
+    ax.plot(*record.robot_goal, marker="*", markersize=16, color=GOAL_COLOR, linestyle="none", label="goal")
+    ax.set_title(f"episode {record.seed}: {record.outcome.name.lower()} after {record.duration:.2f} s")
+    ax.legend(loc="upper right")
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

@@ -1,0 +1,140 @@
+"""The `crowdnav` command with tiny budgets, asserting on what it wrote."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import yaml
+
+from crowdnav.cli.main import main
+from rvo_reference import PARAMS, run_rvo2
+
+SUMMARY_KEYS = {"success_rate", "collision_rate", "timeout_rate", "time_to_goal", "discounted_return",
+                "discomfort_frequency", "episodes"}
+
+
+def test_evaluate_writes_summary_records_and_metadata(tmp_path, capsys):
+    assert main(["evaluate", "--policy", "orca", "--episodes", "20", "--out", str(tmp_path), "-q"]) == 0
+    table = capsys.readouterr().out
+    assert "success rate" in table and "95% CI" in table
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert SUMMARY_KEYS <= set(summary)
+    assert summary["episodes"] == 20
+    assert summary["success_rate"] + summary["collision_rate"] + summary["timeout_rate"] == pytest.approx(1.0)
+    assert len(list((tmp_path / "episodes").glob("episode_*.npz"))) == 20
+    assert (tmp_path / "episodes.csv").read_text().count("\n") == 21
+    assert yaml.safe_load((tmp_path / "config.yaml").read_text())["scenario"]["num_humans"] == 5
+    assert "git_revision" in json.loads((tmp_path / "run.json").read_text())
+
+
+def test_evaluate_options_change_the_crowd(tmp_path):
+    out = tmp_path / "run"
+    assert main(["evaluate", "--policy", "linear", "--episodes", "5", "--humans", "7", "--scenario",
+                 "square_crossing", "--visible", "--out", str(out), "-q"]) == 0
+    config = yaml.safe_load((out / "config.yaml").read_text())
+    assert config["scenario"] == config["scenario"] | {"num_humans": 7, "name": "square_crossing"}
+    assert config["robot"]["visible"] is True
+    record = np.load(out / "episodes" / "episode_100.npz")
+    assert record["human_position"].shape[1] == 7
+
+
+def test_evaluate_bad_input_is_one_clear_message(capsys):
+    assert main(["evaluate", "--set", "scenario.num_humans=-1"]) == 2
+    err = capsys.readouterr().err
+    assert "scenario.num_humans" in err and "Traceback" not in err
+    assert main(["evaluate", "--episodes", "600"]) == 2
+    assert "exceeds the test split's 500 cases" in capsys.readouterr().err
+
+
+def test_render_writes_png_and_animation(tmp_path):
+    assert main(["evaluate", "--preset", "corridor", "--episodes", "1", "--out", str(tmp_path), "-q"]) == 0
+    assert main(["render", str(tmp_path), "--episode", "100", "--out", str(tmp_path / "pic")]) == 0
+    png = (tmp_path / "pic.png").read_bytes()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n"
+    movies = list(tmp_path.glob("pic.mp4")) + list(tmp_path.glob("pic.gif"))
+    assert movies and movies[0].stat().st_size > 1000
+
+
+def test_render_refuses_a_file_that_is_no_record(tmp_path, capsys):
+    bad = tmp_path / "bad.npz"
+    np.savez(bad, x=np.zeros(3))
+    assert main(["render", str(bad)]) == 2
+    assert "not an episode record" in capsys.readouterr().err
+
+
+SCENE = {
+    "time_step": 0.25,
+    "human_model": {"type": "orca", **PARAMS, "radius_margin": 0.0},
+    "humans": [
+        {"position": [-3.0, 0.1], "goal": [3.0, 0.0], "velocity": [0, 0], "radius": 0.3, "v_pref": 1.0},
+        {"position": [3.0, -0.1], "goal": [-3.0, 0.0], "radius": 0.4, "v_pref": 1.2},
+        {"position": [0.0, 3.0], "goal": [0.0, -3.0], "radius": 0.25, "v_pref": 0.8, "group": -1},
+    ],
+    "obstacles": [[-1.0, 1.5, 1.0, 1.5], [1.5, -2.0, 1.5, -1.0]],
+}
+
+
+def test_simulate_replays_a_file_like_rvo2(tmp_path):
+    pytest.importorskip("pyrvo")
+    path = tmp_path / "scene.yaml"
+    path.write_text(yaml.safe_dump(SCENE))
+    out = tmp_path / "out.npz"
+    assert main(["simulate", str(path), "--steps", "40", "--out", str(out)]) == 0
+    data = np.load(out)
+    assert data["positions"].shape == (41, 3, 2) and data["velocities"].shape == (41, 3, 2)
+    assert "outcome" not in data.files
+    humans = SCENE["humans"]
+    scene = {
+        "position": np.array([h["position"] for h in humans], float),
+        "goal": np.array([h["goal"] for h in humans], float),
+        "velocity": np.zeros((3, 2)),
+        "radius": np.array([h["radius"] for h in humans]),
+        "max_speed": np.array([h["v_pref"] for h in humans]),
+        "walls": np.array(SCENE["obstacles"], float),
+    }
+    np.testing.assert_allclose(data["positions"], run_rvo2(scene, 40, 0.25), atol=1e-4)
+
+
+def test_simulate_with_a_robot_writes_its_track_last_and_the_outcome(tmp_path):
+    scene = dict(SCENE, robot={"position": [-4.0, -4.0], "goal": [4.0, 4.0], "visible": True, "policy": "orca"},
+                 time_limit=30.0)
+    path = tmp_path / "scene.json"
+    path.write_text(json.dumps(scene))
+    out = tmp_path / "out.npz"
+    assert main(["simulate", str(path), "--steps", "200", "--out", str(out)]) == 0
+    data = np.load(out)
+    assert data["positions"].shape[1] == 4
+    np.testing.assert_allclose(data["positions"][0, 3], [-4.0, -4.0])
+    assert str(data["outcome"]) == "success"
+    assert np.linalg.norm(data["positions"][-1, 3] - [4.0, 4.0]) < 0.3
+
+
+@pytest.mark.parametrize("broken, field", [
+    ({"humans": [{"position": [0, 0]}]}, "humans.0.goal"),
+    ({"humans": [{"position": [0, 0], "goal": [1, 1], "radius": -1}]}, "humans.0.radius"),
+    ({"human_model": {"type": "orca", "neighbour_dist": 3}}, "human_model.orca.neighbour_dist"),
+    ({"obstacles": [[0, 0, 1]]}, "obstacles.0"),
+    ({"robot": {"position": [0, 0], "goal": [1, 1], "policy": "sarl9"}}, "robot.policy"),
+])
+def test_simulate_malformed_file_names_the_field_and_exits_2(tmp_path, broken, field):
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(broken))
+    proc = subprocess.run([sys.executable, "-m", "crowdnav.cli.main", "simulate", str(path), "--steps", "3",
+                           "--out", str(tmp_path / "o.npz")], capture_output=True, text=True)
+    assert proc.returncode == 2
+    assert field in proc.stderr and "Traceback" not in proc.stderr
+    assert proc.stderr.count("\n") == 1
+    assert not (tmp_path / "o.npz").exists()
+
+
+def test_simulate_unreadable_or_not_yaml(tmp_path, capsys):
+    assert main(["simulate", str(tmp_path / "missing.yaml"), "--steps", "1", "--out", str(tmp_path / "o.npz")]) == 2
+    assert "cannot read scenario file" in capsys.readouterr().err
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("humans: [unclosed")
+    assert main(["simulate", str(bad), "--steps", "1", "--out", str(tmp_path / "o.npz")]) == 2
+    assert "not valid YAML" in capsys.readouterr().err

@@ -1,0 +1,52 @@
+"""Configs and presets: overrides work, bad values name the field and what it accepts."""
+
+from __future__ import annotations
+
+import pytest
+
+from crowdnav.presets import ConfigError, load_preset, parse_override, preset_names
+from crowdnav.sim.scenarios import make_scenario
+
+
+def test_every_preset_loads():
+    assert {"crowdnav", "square_crossing", "mixed", "group_crossing", "corridor"} <= set(preset_names())
+    for name in preset_names():
+        load_preset(name)
+
+
+def test_crowdnav_preset_is_the_papers_setting():
+    c = load_preset("crowdnav")
+    assert (c.time_step, c.time_limit, c.scenario.num_humans, c.robot.visible) == (0.25, 24.0, 5, False)
+    assert c.human_model.type == "orca" and c.human_model.radius_margin == 0.01
+
+
+def test_overrides_apply_dotted_keys():
+    c = load_preset("crowdnav", dict([parse_override("scenario.num_humans=10"), parse_override("robot.visible=true")]))
+    assert c.scenario.num_humans == 10 and c.robot.visible is True
+
+
+def test_unknown_key_names_the_field():
+    with pytest.raises(ConfigError, match=r"scenario\.num_human: Extra inputs are not permitted"):
+        load_preset("crowdnav", {"scenario.num_human": 3})
+
+
+def test_bad_value_names_the_field_and_allowed_values():
+    with pytest.raises(ConfigError, match=r"scenario\.name: .*'circle_crossing'"):
+        load_preset("crowdnav", {"scenario.name": "zigzag"})
+    with pytest.raises(ConfigError, match=r"time_step: Input should be greater than 0"):
+        load_preset("crowdnav", {"time_step": -1})
+    with pytest.raises(ConfigError, match=r"human_model: .*'orca', 'social_force', 'linear', 'static'"):
+        load_preset("crowdnav", {"human_model": {"type": "boids"}})
+
+
+def test_unknown_preset_and_malformed_override():
+    with pytest.raises(ConfigError, match="unknown preset 'nope'"):
+        load_preset("nope")
+    with pytest.raises(ConfigError, match="key=value"):
+        parse_override("scenario.num_humans")
+
+
+def test_too_many_groups_for_the_crowd_is_a_clear_error():
+    c = load_preset("group_crossing", {"scenario.num_humans": 3, "scenario.num_groups": 2})
+    with pytest.raises(ValueError, match="too few"):
+        make_scenario(c.scenario, c.robot)

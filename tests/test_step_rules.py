@@ -1,0 +1,84 @@
+"""Geometry of the collision check, kinematics, the reward and the action lattice."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from crowdnav.envs.actions import holonomic_lattice, lattice_speeds
+from crowdnav.sim.collision import step_gaps
+from crowdnav.sim.kinematics import Holonomic, Unicycle, make_kinematics
+from crowdnav.sim.outcome import Outcome
+from crowdnav.sim.reward import CrowdNavReward
+
+
+def gaps(robot_pos, robot_vel, human_pos, human_vel, dt=0.25, r=0.3):
+    out = np.zeros((1, 1))
+    step_gaps(np.array([robot_pos], float), np.array([robot_vel], float), np.array([r]),
+              np.array([[human_pos]], float), np.array([[human_vel]], float), np.array([[r]]),
+              np.ones((1, 1), bool), dt, out)
+    return out[0, 0]
+
+
+def test_gap_is_the_closest_approach_of_the_relative_motion_minus_radii():
+    # Human 2 m ahead walking toward the robot at 1 m/s, robot still: after 0.25 s it is 1.75 m away.
+    assert gaps((0, 0), (0, 0), (2, 0), (-1, 0)) == pytest.approx(1.75 - 0.6)
+    # Passing by: relative path from (1, -1) to (1, 1) passes at distance 1 from the robot.
+    assert gaps((0, 0), (0, -4), (1, -1), (0, 4), dt=0.5) == pytest.approx(1.0 - 0.6)
+
+
+def test_crossing_paths_collide_even_if_end_points_are_far():
+    # Relative motion passes straight through the robot within the step.
+    gap = gaps((0, 0), (2, 0), (1, 0.1), (-2, 0), dt=0.5)
+    assert gap == pytest.approx(0.1 - 0.6)
+    assert gap < 0
+
+
+def test_inactive_humans_never_collide():
+    out = np.zeros((1, 1))
+    step_gaps(np.zeros((1, 2)), np.zeros((1, 2)), np.array([0.3]), np.zeros((1, 1, 2)), np.zeros((1, 1, 2)),
+              np.array([[0.3]]), np.zeros((1, 1), bool), 0.25, out)
+    assert out[0, 0] == np.inf
+
+
+def test_holonomic_caps_speed_and_keeps_heading_when_stopped():
+    velocity, heading = Holonomic().apply(np.array([[3.0, 4.0], [0.0, 0.0]]), np.array([0.0, 1.2]), np.ones(2))
+    np.testing.assert_allclose(velocity[0], [0.6, 0.8])
+    assert heading[0] == pytest.approx(math.atan2(4, 3))
+    assert heading[1] == 1.2
+
+
+def test_unicycle_turns_then_drives():
+    velocity, heading = Unicycle().apply(np.array([[0.5, np.pi / 2]]), np.array([0.0]), np.ones(1))
+    assert heading[0] == pytest.approx(np.pi / 2)
+    np.testing.assert_allclose(velocity[0], [0.0, 0.5], atol=1e-12)
+
+
+def test_unknown_kinematics_is_a_clear_error():
+    with pytest.raises(ValueError, match="holonomic"):
+        make_kinematics("tank")
+
+
+def test_reward_terms():
+    reward = CrowdNavReward()
+    outcome = np.array([Outcome.SUCCESS, Outcome.COLLISION, Outcome.RUNNING, Outcome.RUNNING, Outcome.TIMEOUT])
+    gap = np.array([0.05, -0.1, 0.1, 0.5, 0.1])
+    total, terms = reward(outcome, gap, 0.25)
+    discomfort = (0.1 - 0.2) * 0.5 * 0.25
+    np.testing.assert_allclose(total, [1.0, -0.25, discomfort, 0.0, discomfort])
+    np.testing.assert_allclose(terms["success"] + terms["collision"] + terms["discomfort"], total)
+
+
+def test_lattice_is_crowdnavs_81_actions():
+    actions = holonomic_lattice(1.0)
+    assert actions.shape == (81, 2)
+    np.testing.assert_array_equal(actions[0], [0.0, 0.0])
+    speeds = np.linalg.norm(actions[1:], axis=1)
+    expected = [(math.exp((i + 1) / 5) - 1) / (math.e - 1) for i in range(5)]
+    np.testing.assert_allclose(speeds[:5], expected)
+    np.testing.assert_allclose(lattice_speeds(2.0), 2 * np.array(expected))
+    assert speeds.max() == pytest.approx(1.0)
+    headings = np.arctan2(actions[1::5, 1], actions[1::5, 0]) % (2 * np.pi)
+    np.testing.assert_allclose(headings, np.arange(16) * 2 * np.pi / 16, atol=1e-12)
