@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from crowdnav.sim.humans.base import preferred_velocity
-from crowdnav.sim.humans.orca_kernel import orca_velocities
+from crowdnav.sim.humans.orca_kernel import GRID_MIN_AGENTS, orca_velocities
 from crowdnav.sim.obstacles import build_obstacles
 
 PARAMS = dict(neighbor_dist=10.0, max_neighbors=10, time_horizon=5.0, time_horizon_obst=5.0)
@@ -40,6 +40,21 @@ def random_scene(rng: np.random.Generator, with_walls: bool) -> dict:
         walls=walls,
     )
     # RVO2 computes in float32: start both sides from the same float32-representable inputs.
+    return {k: v.astype(np.float32).astype(np.float64) for k, v in scene.items()}
+
+
+def crowd_scene(rng: np.random.Generator, n: int) -> dict:
+    """n agents of radius 0.3 at 0.25 agents per square metre, random goals and speeds."""
+    side = np.sqrt(n / 0.25)
+    positions: list[np.ndarray] = []
+    while len(positions) < n:
+        p = rng.uniform(-side / 2, side / 2, 2)
+        if all(np.linalg.norm(p - q) > 0.7 for q in positions[-200:]) and (
+                not positions or np.min(np.linalg.norm(np.array(positions) - p, axis=1)) > 0.7):
+            positions.append(p)
+    scene = dict(position=np.array(positions), goal=rng.uniform(-side / 2, side / 2, (n, 2)),
+                 velocity=rng.uniform(-0.5, 0.5, (n, 2)), radius=np.full(n, 0.3),
+                 max_speed=rng.uniform(0.5, 1.5, n), walls=np.zeros((0, 4)))
     return {k: v.astype(np.float32).astype(np.float64) for k, v in scene.items()}
 
 
@@ -82,7 +97,8 @@ def run_rvo2(scene: dict, steps: int, time_step: float) -> np.ndarray:
     return np.array(out)
 
 
-def one_step_errors(scene: dict, steps: int, time_step: float) -> np.ndarray:
+def one_step_errors(scene: dict, steps: int, time_step: float,
+                    grid_min_agents: int = GRID_MIN_AGENTS) -> np.ndarray:
     """Along RVO2's own trajectory, |our new velocity - RVO2's| per step, max over agents (steps,)."""
     import pyrvo
 
@@ -112,12 +128,12 @@ def one_step_errors(scene: dict, steps: int, time_step: float) -> np.ndarray:
         orca_velocities(pos[None], vel[None], scene["radius"][None], scene["max_speed"][None], pref[None],
                         everyone, everyone, p["neighbor_dist"], p["max_neighbors"], p["time_horizon"],
                         p["time_horizon_obst"], time_step, o.point, o.direction, o.next_index,
-                        o.prev_index, o.convex, o.count, ours)
+                        o.prev_index, o.convex, o.count, ours, grid_min_agents)
         errors.append(np.abs(ours[0] - theirs).max())
     return np.array(errors)
 
 
-def run_kernel(scene: dict, steps: int, time_step: float) -> np.ndarray:
+def run_kernel(scene: dict, steps: int, time_step: float, grid_min_agents: int = GRID_MIN_AGENTS) -> np.ndarray:
     """Positions (steps + 1, A, 2) from our kernel, every agent seeing every other."""
     p = PARAMS
     pos = scene["position"][None].astype(np.float64).copy()
@@ -132,7 +148,8 @@ def run_kernel(scene: dict, steps: int, time_step: float) -> np.ndarray:
         pref = preferred_velocity(pos, scene["goal"][None], speed)
         orca_velocities(pos, vel, radius, speed, pref, all_agents, all_agents, p["neighbor_dist"],
                         p["max_neighbors"], p["time_horizon"], p["time_horizon_obst"], time_step,
-                        o.point, o.direction, o.next_index, o.prev_index, o.convex, o.count, new_vel)
+                        o.point, o.direction, o.next_index, o.prev_index, o.convex, o.count, new_vel,
+                        grid_min_agents)
         # RVO2 stores state in float32; round ours the same way so that only the algorithm differs.
         vel = new_vel.astype(np.float32).astype(np.float64)
         pos = (pos.astype(np.float32) + vel.astype(np.float32) * np.float32(time_step)).astype(np.float64)

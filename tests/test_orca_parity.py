@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rvo_reference import one_step_errors, random_scene, run_kernel, run_rvo2
+from rvo_reference import crowd_scene, one_step_errors, random_scene, run_kernel, run_rvo2
 
 pytest.importorskip("pyrvo")
 
@@ -36,3 +36,18 @@ def test_every_step_matches_rvo2_given_the_same_state():
     # the intersection is ill-conditioned and float32 and float64 legitimately differ.
     assert np.median(errors) < 1e-6
     assert np.quantile(errors, 0.99) < 1e-5
+
+
+def test_large_crowds_use_the_grid_and_still_match_rvo2_step_by_step():
+    for seed in range(3):
+        scene = crowd_scene(np.random.default_rng(seed), 300)
+        errors = one_step_errors(scene, 10, TIME_STEP)  # worst of 300 agents at each step
+        assert np.median(errors) < 1e-6
+        assert errors.max() < 1e-4
+
+
+def test_grid_search_finds_the_same_neighbours_as_the_brute_force_scan():
+    scene = crowd_scene(np.random.default_rng(7), 200)
+    grid = run_kernel(scene, 20, TIME_STEP, grid_min_agents=0)
+    brute = run_kernel(scene, 20, TIME_STEP, grid_min_agents=10**9)
+    np.testing.assert_array_equal(grid, brute)

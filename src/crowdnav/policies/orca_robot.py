@@ -7,7 +7,7 @@ import numpy as np
 from crowdnav.policies.base import robot_fields, velocity_to_action
 from crowdnav.sim.humans.base import preferred_velocity
 from crowdnav.sim.humans.orca import ORCAParams
-from crowdnav.sim.humans.orca_kernel import orca_velocities
+from crowdnav.sim.humans.orca_kernel import GRID_MIN_AGENTS, orca_velocities
 from crowdnav.sim.obstacles import ObstacleArrays, build_obstacles, no_obstacles
 
 
@@ -64,5 +64,6 @@ class ORCARobot:
         orca_velocities(position, velocity, radius, max_speed, pref, compute, observable,
                         float(p.neighbor_dist), int(p.max_neighbors), float(p.time_horizon),
                         float(p.time_horizon_obst), float(self.time_step),
-                        o.point, o.direction, o.next_index, o.prev_index, o.convex, o.count, out)
+                        o.point, o.direction, o.next_index, o.prev_index, o.convex, o.count, out,
+                        GRID_MIN_AGENTS)
         return velocity_to_action(out[:, 0], robot["heading"], self.kinematics)

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from crowdnav.sim.humans.base import preferred_velocity
-from crowdnav.sim.humans.orca_kernel import orca_velocities
+from crowdnav.sim.humans.orca_kernel import GRID_MIN_AGENTS, orca_velocities
 from crowdnav.sim.state import WorldState
 
 
@@ -47,5 +47,6 @@ class ORCAHumans:
         orca_velocities(position, velocity, radius, max_speed, pref, compute, observable,
                         float(p.neighbor_dist), int(p.max_neighbors), float(p.time_horizon),
                         float(p.time_horizon_obst), float(time_step),
-                        o.point, o.direction, o.next_index, o.prev_index, o.convex, o.count, out)
+                        o.point, o.direction, o.next_index, o.prev_index, o.convex, o.count, out,
+                        GRID_MIN_AGENTS)
         return out[:, :-1]

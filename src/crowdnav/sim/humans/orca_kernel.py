@@ -303,11 +303,109 @@ def _obstacle_lines(px, py, vx, vy, radius, time_horizon_obst, max_speed, e,
         n_lines += 1
     return n_lines
 
+GRID_MIN_AGENTS = 48  # below this many agents per env, a brute-force neighbour scan is faster
+
+
+@njit(cache=True)
+def _build_grid(position, observable, e, cell_start, cell_items):
+    """Bucket env e's observable agents into a uniform grid (counting sort).
+
+    Returns (x0, y0, cell size, cells in x, cells in y); cell_start must hold >= 4 * A + 1 ints.
+    """
+    n_agents = position.shape[1]
+    x0, y0, x1, y1 = np.inf, np.inf, -np.inf, -np.inf
+    count = 0
+    for j in range(n_agents):
+        if observable[e, j]:
+            x0 = min(x0, position[e, j, 0])
+            x1 = max(x1, position[e, j, 0])
+            y0 = min(y0, position[e, j, 1])
+            y1 = max(y1, position[e, j, 1])
+            count += 1
+    if count == 0:
+        return 0.0, 0.0, 1.0, 0, 0
+    # About two agents per cell, and never more cells than the buffer holds.
+    cell = max(math.sqrt(max((x1 - x0) * (y1 - y0), 1e-6) * 2.0 / count), 1e-3)
+    nx = int((x1 - x0) / cell) + 1
+    ny = int((y1 - y0) / cell) + 1
+    while nx * ny > cell_start.shape[0] - 1:
+        cell *= 1.5
+        nx = int((x1 - x0) / cell) + 1
+        ny = int((y1 - y0) / cell) + 1
+    n_cells = nx * ny
+    cell_start[: n_cells + 1] = 0
+    for j in range(n_agents):
+        if observable[e, j]:
+            c = int((position[e, j, 1] - y0) / cell) * nx + int((position[e, j, 0] - x0) / cell)
+            cell_start[c + 1] += 1
+    for c in range(n_cells):
+        cell_start[c + 1] += cell_start[c]
+    fill = cell_start[:n_cells].copy()
+    for j in range(n_agents):
+        if observable[e, j]:
+            c = int((position[e, j, 1] - y0) / cell) * nx + int((position[e, j, 0] - x0) / cell)
+            cell_items[fill[c]] = j
+            fill[c] += 1
+    return x0, y0, cell, nx, ny
+
+
+@njit(cache=True)
+def _insert_neighbor(j, d_sq, n_nb, max_neighbors, range_sq, nb_dist, nb_idx):
+    """RVO2's insertAgentNeighbor for d_sq < range_sq: keep the max_neighbors closest, sorted.
+
+    Returns the new (count, range_sq); the caller tests d_sq < range_sq, the common rejection.
+    """
+    if n_nb < max_neighbors:
+        n_nb += 1
+    m = n_nb - 1
+    while m > 0 and d_sq < nb_dist[m - 1]:
+        nb_dist[m] = nb_dist[m - 1]
+        nb_idx[m] = nb_idx[m - 1]
+        m -= 1
+    nb_dist[m] = d_sq
+    nb_idx[m] = j
+    if n_nb == max_neighbors:
+        range_sq = nb_dist[n_nb - 1]
+    return n_nb, range_sq
+
+
+@njit(cache=True)
+def _grid_neighbors(position, e, i, px, py, range_sq, max_neighbors, grid, cell_start, cell_items,
+                    nb_dist, nb_idx):
+    """Exact k-nearest search over the grid: rings of cells outward until none can be closer."""
+    x0, y0, cell, nx, ny = grid
+    cx = int(math.floor((px - x0) / cell))
+    cy = int(math.floor((py - y0) / cell))
+    reach = max(max(cx, nx - 1 - cx), max(cy, ny - 1 - cy))
+    n_nb = 0
+    ring = 0
+    while ring <= reach:
+        gap = (ring - 1) * cell  # no point of ring `ring` is closer than this
+        if gap > 0.0 and gap * gap >= range_sq:
+            break
+        for gy in range(max(cy - ring, 0), min(cy + ring, ny - 1) + 1):
+            edge_row = gy == cy - ring or gy == cy + ring
+            step = 1 if edge_row else 2 * ring
+            gx = cx - ring
+            while gx <= cx + ring:
+                if 0 <= gx < nx:
+                    c = gy * nx + gx
+                    for k in range(cell_start[c], cell_start[c + 1]):
+                        j = cell_items[k]
+                        if j != i:
+                            d_sq = (px - position[e, j, 0]) ** 2 + (py - position[e, j, 1]) ** 2
+                            if d_sq < range_sq:
+                                n_nb, range_sq = _insert_neighbor(j, d_sq, n_nb, max_neighbors, range_sq,
+                                                                  nb_dist, nb_idx)
+                gx += step if step > 0 else 1
+        ring += 1
+    return n_nb
+
 
 @njit(cache=True)
 def orca_velocities(position, velocity, radius, max_speed, pref_velocity, compute, observable,
                     neighbor_dist, max_neighbors, time_horizon, time_horizon_obst, time_step,
-                    o_point, o_dir, o_next, o_prev, o_convex, o_count, out):
+                    o_point, o_dir, o_next, o_prev, o_convex, o_count, out, grid_min_agents):
     """New ORCA velocities of every agent with `compute` set, in every env.
 
     Args:
@@ -320,6 +418,8 @@ def orca_velocities(position, velocity, radius, max_speed, pref_velocity, comput
             seconds.
         o_*: wall vertices from `crowdnav.sim.obstacles.build_obstacles`.
         out: (E, A, 2) written in place.
+        grid_min_agents: from this many agents per env on, neighbours are found through a uniform
+            grid (same neighbours, same order as the brute-force scan, up to exact distance ties).
     """
     n_envs, n_agents = position.shape[0], position.shape[1]
     max_obst = o_point.shape[1]
@@ -331,7 +431,13 @@ def orca_velocities(position, velocity, radius, max_speed, pref_velocity, comput
     obst_idx = np.empty(max_obst + 1, dtype=np.int64)
     inv_th = 1.0 / time_horizon
     inv_dt = 1.0 / time_step
+    use_grid = n_agents >= grid_min_agents
+    cell_start = np.zeros(4 * n_agents + 1 if use_grid else 1, dtype=np.int64)
+    cell_items = np.zeros(n_agents if use_grid else 1, dtype=np.int64)
+    grid = (0.0, 0.0, 1.0, 0, 0)
     for e in range(n_envs):
+        if use_grid:
+            grid = _build_grid(position, observable, e, cell_start, cell_items)
         for i in range(n_agents):
             if not compute[e, i]:
                 continue
@@ -347,22 +453,16 @@ def orca_velocities(position, velocity, radius, max_speed, pref_velocity, comput
             range_sq = neighbor_dist * neighbor_dist
             n_nb = 0
             if max_neighbors > 0:
-                for j in range(n_agents):
-                    if j == i or not observable[e, j]:
-                        continue
-                    d_sq = (px - position[e, j, 0]) ** 2 + (py - position[e, j, 1]) ** 2
-                    if d_sq < range_sq:
-                        if n_nb < max_neighbors:
-                            n_nb += 1
-                        m = n_nb - 1
-                        while m > 0 and d_sq < nb_dist[m - 1]:
-                            nb_dist[m] = nb_dist[m - 1]
-                            nb_idx[m] = nb_idx[m - 1]
-                            m -= 1
-                        nb_dist[m] = d_sq
-                        nb_idx[m] = j
-                        if n_nb == max_neighbors:
-                            range_sq = nb_dist[n_nb - 1]
+                if use_grid:
+                    n_nb = _grid_neighbors(position, e, i, px, py, range_sq, max_neighbors, grid,
+                                           cell_start, cell_items, nb_dist, nb_idx)
+                else:
+                    for j in range(n_agents):
+                        if j != i and observable[e, j]:
+                            d_sq = (px - position[e, j, 0]) ** 2 + (py - position[e, j, 1]) ** 2
+                            if d_sq < range_sq:
+                                n_nb, range_sq = _insert_neighbor(j, d_sq, n_nb, max_neighbors, range_sq,
+                                                                  nb_dist, nb_idx)
 
             for q in range(n_nb):
                 j = nb_idx[q]
