@@ -9,7 +9,7 @@ from typing import Callable
 import numpy as np
 
 
-def best_time(run: Callable[[], object], repeats: int = 5, min_seconds: float = 0.2) -> float:
+def best_time(run: Callable[[], object], repeats: int = 7, min_seconds: float = 0.3) -> float:
     """Seconds per call: the best of `repeats` rounds, each long enough to time reliably."""
     run()  # warm-up (numba compilation, caches)
     calls = 1

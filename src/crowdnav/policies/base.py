@@ -19,7 +19,7 @@ def velocity_to_action(velocity: np.ndarray, heading: np.ndarray, kinematics: st
     """Express desired velocities (E, 2) as actions of the given kinematics."""
     if kinematics == "holonomic":
         return velocity
-    speed = np.linalg.norm(velocity, axis=1)
+    speed = np.hypot(velocity[:, 0], velocity[:, 1])
     target = np.where(speed > 1e-9, np.arctan2(velocity[:, 1], velocity[:, 0]), heading)
     rotation = np.mod(target - heading + np.pi, 2 * np.pi) - np.pi
     return np.stack([speed, rotation], axis=1)

@@ -37,6 +37,7 @@ class SocialForceConfig(_Strict):
     repulsion_strength: PositiveFloat = 2.1  # V0 of the elliptical human-human potential
     repulsion_range: PositiveFloat = 0.3  # sigma
     step_time: PositiveFloat = 2.0  # delta t of the elliptical potential's step
+    interaction_range: PositiveFloat = 4.0  # pairs farther apart are skipped (force < 1e-3 m/s² at 1 m/s)
     wall_strength: PositiveFloat = 10.0  # U0
     wall_range: PositiveFloat = 0.2  # R
     fov_half_angle: float = Field(100.0, gt=0.0, le=180.0)  # degrees

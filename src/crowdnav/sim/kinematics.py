@@ -17,7 +17,7 @@ class Holonomic:
     """Action (vx, vy) in m/s, speed capped at v_pref; heading follows the motion."""
 
     def apply(self, action: np.ndarray, heading: np.ndarray, v_pref: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        speed = np.linalg.norm(action, axis=-1)
+        speed = np.hypot(action[:, 0], action[:, 1])
         scale = np.where(speed > v_pref, v_pref / np.maximum(speed, 1e-12), 1.0)
         velocity = action * scale[:, None]
         moving = speed > 1e-9

@@ -10,3 +10,7 @@ class Outcome(IntEnum):
     SUCCESS = 1
     COLLISION = 2
     TIMEOUT = 3
+
+
+# Plain ints for per-step array code: looking up an IntEnum member costs about a microsecond.
+RUNNING, SUCCESS, COLLISION, TIMEOUT = (int(o) for o in Outcome)

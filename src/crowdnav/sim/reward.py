@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from crowdnav.sim.outcome import Outcome
+from crowdnav.sim.outcome import COLLISION, RUNNING, SUCCESS, TIMEOUT
 
 
 @dataclass(frozen=True)
@@ -24,9 +24,9 @@ class CrowdNavReward:
 
     def __call__(self, outcome: np.ndarray, min_gap: np.ndarray, time_step: float) -> tuple[np.ndarray, dict[str, np.ndarray]]:
         """Reward (E,) and its terms, given step outcomes (E,) and closest gaps (E,)."""
-        success = np.where(outcome == Outcome.SUCCESS, self.success, 0.0)
-        collision = np.where(outcome == Outcome.COLLISION, self.collision, 0.0)
-        close = (outcome != Outcome.COLLISION) & (outcome != Outcome.SUCCESS) & (min_gap < self.discomfort_dist)
-        discomfort = np.where(close, (min_gap - self.discomfort_dist) * self.discomfort_factor * time_step, 0.0)
+        success = (outcome == SUCCESS) * self.success
+        collision = (outcome == COLLISION) * self.collision
+        close = ((outcome == RUNNING) | (outcome == TIMEOUT)) & (min_gap < self.discomfort_dist)
+        discomfort = close * ((min_gap - self.discomfort_dist) * (self.discomfort_factor * time_step))
         terms = {"success": success, "collision": collision, "discomfort": discomfort}
         return success + collision + discomfort, terms

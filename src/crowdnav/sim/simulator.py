@@ -17,7 +17,7 @@ from crowdnav.sim.collision import min_step_gap
 from crowdnav.sim.config import SimConfig
 from crowdnav.sim.humans import HumanModel, make_human_model
 from crowdnav.sim.kinematics import Kinematics, make_kinematics
-from crowdnav.sim.outcome import Outcome
+from crowdnav.sim.outcome import COLLISION, RUNNING, SUCCESS, TIMEOUT
 from crowdnav.sim.reward import CrowdNavReward
 from crowdnav.sim.scenarios import Scenario, make_scenario
 from crowdnav.sim.state import WorldState, empty_state, load_episode, rebuild_obstacles
@@ -97,37 +97,39 @@ class CrowdSimulator:
         min_gap = min_step_gap(s.robot_position, robot_velocity, s.robot_radius, s.human_position,
                                s.human_velocity, s.human_radius, s.human_active, dt)
         end_position = s.robot_position + robot_velocity * dt
-        reached = np.linalg.norm(end_position - s.robot_goal, axis=1) < s.robot_radius
+        reached = np.hypot(*(end_position - s.robot_goal).T) < s.robot_radius
         out_of_time = np.zeros(self.num_envs, dtype=bool)
         if self.config.time_limit is not None:
             out_of_time = s.time + dt >= self.config.time_limit - TIME_EPS
 
-        outcome = np.full(self.num_envs, Outcome.RUNNING, dtype=np.int8)
-        outcome[out_of_time] = Outcome.TIMEOUT
-        outcome[reached] = Outcome.SUCCESS
-        outcome[min_gap < 0] = Outcome.COLLISION
-        outcome[~running] = Outcome.RUNNING
+        outcome = np.where(min_gap < 0, COLLISION, np.where(reached, SUCCESS, np.where(out_of_time, TIMEOUT, RUNNING)))
+        outcome = (outcome * running).astype(np.int8)  # frozen envs report RUNNING
         reward, terms = self.reward_fn(outcome, min_gap, dt)
-        reward = np.where(running, reward, 0.0)
+        reward = reward * running
 
-        move = running[:, None]
-        human_velocity = np.where(s.human_active[..., None], human_velocity, 0.0)
-        s.human_velocity[:] = np.where(move[..., None], human_velocity, s.human_velocity)
-        s.human_position += np.where(move[..., None], human_velocity * dt, 0.0)
-        s.robot_velocity[:] = np.where(move, robot_velocity, s.robot_velocity)
-        s.robot_heading[:] = np.where(running, robot_heading, s.robot_heading)
-        s.robot_position += np.where(move, robot_velocity * dt, 0.0)
-        s.time += np.where(running, dt, 0.0)
+        human_velocity *= s.human_active[..., None]
+        if running.all():
+            s.human_velocity[:] = human_velocity
+            s.robot_velocity[:] = robot_velocity
+            s.robot_heading[:] = robot_heading
+        else:
+            s.human_velocity[running] = human_velocity[running]
+            s.robot_velocity[running] = robot_velocity[running]
+            s.robot_heading[running] = robot_heading[running]
+        step_time = dt * running
+        s.human_position += human_velocity * step_time[:, None, None]
+        s.robot_position += robot_velocity * step_time[:, None]
+        s.time += step_time
         if self.config.humans_regoal:
             self._regoal(running)
 
-        terminated = (outcome == Outcome.SUCCESS) | (outcome == Outcome.COLLISION)
-        truncated = outcome == Outcome.TIMEOUT
+        terminated = (outcome == SUCCESS) | (outcome == COLLISION)
+        truncated = outcome == TIMEOUT
         return StepResult(reward, outcome, terminated, truncated, min_gap, terms)
 
     def _regoal(self, running: np.ndarray) -> None:
         s = self.state
         arrived = s.human_active & running[:, None] & (
-            np.linalg.norm(s.human_position - s.human_goal, axis=-1) < s.human_radius)
+            np.hypot(*np.moveaxis(s.human_position - s.human_goal, -1, 0)) < s.human_radius)
         for env, human in zip(*np.nonzero(arrived)):
             s.human_goal[env, human] = self.scenario.new_goal(self.rngs[env], s.human_position[env, human])

@@ -20,6 +20,6 @@ class HumanModel(Protocol):
 def preferred_velocity(position: np.ndarray, goal: np.ndarray, v_pref: np.ndarray) -> np.ndarray:
     """`goal - position` clipped to length `v_pref`. Shapes (..., 2), (..., 2), (...)."""
     delta = goal - position
-    dist = np.linalg.norm(delta, axis=-1)
+    dist = np.hypot(delta[..., 0], delta[..., 1])
     scale = np.where(dist > v_pref, v_pref / np.maximum(dist, 1e-12), 1.0)
     return delta * scale[..., None]

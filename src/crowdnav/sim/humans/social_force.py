@@ -18,7 +18,7 @@ def run_social_force(config: SocialForceConfig, position: np.ndarray, velocity: 
     social_force_velocities(
         position, velocity, goal, v_pref, group, compute, observable, walls, wall_active,
         float(time_step), c.relaxation_time, c.repulsion_strength, c.repulsion_range, c.step_time,
-        c.wall_strength, c.wall_range, float(np.cos(np.radians(c.fov_half_angle))), c.out_of_view_factor,
+        c.interaction_range, c.wall_strength, c.wall_range, float(np.cos(np.radians(c.fov_half_angle))), c.out_of_view_factor,
         c.max_speed_factor, c.group_gaze, c.group_cohesion, c.group_repulsion, c.group_repulsion_dist,
         float(np.radians(c.group_vision_half_angle)), out)
     return out

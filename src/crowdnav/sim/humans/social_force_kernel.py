@@ -16,7 +16,8 @@ from numba import njit
 
 @njit(cache=True)
 def social_force_velocities(position, velocity, goal, v_pref, group, compute, observable,
-                            walls, wall_active, time_step, tau, v0, sigma, step_time, u0, wall_range,
+                            walls, wall_active, time_step, tau, v0, sigma, step_time, interaction_range,
+                            u0, wall_range,
                             cos_fov, out_of_view, max_speed_factor, beta_gaze, beta_cohesion,
                             beta_repulsion, group_repulsion_dist, group_vision, out):
     """New velocities after one explicit Euler step of the social force model.
@@ -26,11 +27,13 @@ def social_force_velocities(position, velocity, goal, v_pref, group, compute, ob
         group: (E, A) group id, -1 for a lone walker. compute, observable: (E, A) bool.
         walls: (E, W, 4) segments; wall_active: (E, W).
         time_step, tau, step_time: seconds. v0, u0: m²/s². sigma, wall_range: metres.
+        interaction_range: metres beyond which human-human repulsion is skipped.
         cos_fov: cosine of the half field of view; out_of_view: weight behind that.
         group_vision: half vision angle in radians for the gaze force.
         out: (E, A, 2) written in place for computed agents.
     """
     n_envs, n_agents = position.shape[0], position.shape[1]
+    range_sq = interaction_range * interaction_range
     for e in range(n_envs):
         for i in range(n_agents):
             if not compute[e, i]:
@@ -53,6 +56,8 @@ def social_force_velocities(position, velocity, goal, v_pref, group, compute, ob
                 if j == i or not observable[e, j]:
                     continue
                 rx, ry = px - position[e, j, 0], py - position[e, j, 1]
+                if rx * rx + ry * ry > range_sq:
+                    continue
                 sx, sy = velocity[e, j, 0] * step_time, velocity[e, j, 1] * step_time
                 r2x, r2y = rx - sx, ry - sy
                 n1, n2 = math.hypot(rx, ry), math.hypot(r2x, r2y)
