@@ -45,9 +45,10 @@ def test_bad_action_and_bad_action_type():
         CrowdNavEnv(action_type="joystick")
 
 
-def test_vector_env_matches_single_envs_and_autoresets():
-    vec = CrowdNavVectorEnv(num_envs=4)
-    singles = [CrowdNavEnv() for _ in range(4)]
+@pytest.mark.parametrize("preset", ["crowdnav", "corridor"])
+def test_vector_env_matches_single_envs_and_autoresets(preset):
+    vec = CrowdNavVectorEnv(num_envs=4, preset=preset)
+    singles = [CrowdNavEnv(preset=preset) for _ in range(4)]
     obs, _ = vec.reset(seed=10)
     for i, env in enumerate(singles):
         single, _ = env.reset(seed=10 + i)
@@ -67,9 +68,20 @@ def test_vector_env_matches_single_envs_and_autoresets():
         if done_seen.all():
             break
     assert done_seen.all()
-    # Next step: finished envs restart (reward 0, not done) in a fresh episode.
+    # Envs that just finished restart on their next step in a fresh episode, which plays like a single env.
+    just_done = np.flatnonzero(terminated | truncated)
     obs, reward, terminated, truncated, info = vec.step(np.zeros(4, int))
     assert vec.observation_space.contains(obs)
+    assert (reward[just_done] == 0).all() and not (terminated | truncated)[just_done].any()
+    for i in just_done[:1]:
+        single = CrowdNavEnv(preset=preset)
+        s_obs, _ = single.reset(seed=int(info["episode_seed"][i]))
+        np.testing.assert_allclose(obs["humans"][i], s_obs["humans"])
+        actions = np.zeros(4, int)
+        for _ in range(5):
+            obs, *_ = vec.step(actions)
+            s_obs, *_ = single.step(0)
+        np.testing.assert_allclose(obs["humans"][i], s_obs["humans"])
 
 
 def test_robot_frame_puts_the_goal_on_the_x_axis():

@@ -70,14 +70,15 @@ class CrowdSimulator:
         env_ids = list(range(self.num_envs)) if env_ids is None else list(env_ids)
         if len(seeds) != len(env_ids):
             raise ValueError(f"got {len(seeds)} seeds for {len(env_ids)} envs")
-        walls_changed = False
+        walled = []
         for env, seed in zip(env_ids, seeds):
             self.rngs[env] = np.random.default_rng(seed)
             start = self.scenario.sample(self.rngs[env])
-            walls_changed |= bool(start.walls.size or self.state.wall_active[env].any())
+            if start.walls.size or self.state.wall_active[env].any():
+                walled.append(env)
             load_episode(self.state, env, start, self.config.robot.visible)
-        if walls_changed:
-            rebuild_obstacles(self.state)
+        if walled:
+            rebuild_obstacles(self.state, walled)
 
     def step(self, action: np.ndarray, running: np.ndarray | None = None) -> StepResult:
         """Advance every env where `running` (E,) is set (all by default) by one time step.

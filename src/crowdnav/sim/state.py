@@ -132,6 +132,18 @@ def load_episode(state: WorldState, env: int, start: EpisodeStart, robot_visible
     state.time[env] = 0.0
 
 
-def rebuild_obstacles(state: WorldState) -> None:
-    """Recompute the RVO2 obstacle vertices from the walls of every env."""
-    state.obstacles = build_obstacles(state.walls, state.wall_active)
+def rebuild_obstacles(state: WorldState, envs: list[int] | None = None) -> None:
+    """Recompute the RVO2 obstacle vertices from the walls of `envs` (all by default)."""
+    if envs is None:
+        state.obstacles = build_obstacles(state.walls, state.wall_active)
+        return
+    fresh = build_obstacles(state.walls[envs], state.wall_active[envs])
+    if fresh.point.shape[1] > state.obstacles.point.shape[1]:
+        state.obstacles = build_obstacles(state.walls, state.wall_active)  # more vertices than the padding
+        return
+    size = fresh.point.shape[1]
+    for old, new in zip(state.obstacles, fresh):
+        if old.ndim > 1:
+            old[envs, :size] = new
+        else:
+            old[envs] = new
