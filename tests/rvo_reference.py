@@ -72,8 +72,8 @@ def _segment_distance(p: np.ndarray, wall: np.ndarray) -> float:
     return float(np.linalg.norm(p - a - t * (b - a)))
 
 
-def run_rvo2(scene: dict, steps: int, time_step: float) -> np.ndarray:
-    """Positions (steps + 1, A, 2) from RVO2."""
+def rvo2_simulator(scene: dict, time_step: float):
+    """An RVO2 simulator holding the scene's agents and walls."""
     import pyrvo
 
     p = PARAMS
@@ -85,6 +85,12 @@ def run_rvo2(scene: dict, steps: int, time_step: float) -> np.ndarray:
     for x1, y1, x2, y2 in scene["walls"]:
         sim.add_obstacle([(x1, y1), (x2, y2)])
     sim.process_obstacles()
+    return sim
+
+
+def run_rvo2(scene: dict, steps: int, time_step: float) -> np.ndarray:
+    """Positions (steps + 1, A, 2) from RVO2."""
+    sim = rvo2_simulator(scene, time_step)
     n = len(scene["radius"])
     out = [scene["position"].copy()]
     for _ in range(steps):
@@ -100,17 +106,8 @@ def run_rvo2(scene: dict, steps: int, time_step: float) -> np.ndarray:
 def one_step_errors(scene: dict, steps: int, time_step: float,
                     grid_min_agents: int = GRID_MIN_AGENTS) -> np.ndarray:
     """Along RVO2's own trajectory, |our new velocity - RVO2's| per step, max over agents (steps,)."""
-    import pyrvo
-
     p = PARAMS
-    sim = pyrvo.RVOSimulator(time_step, p["neighbor_dist"], p["max_neighbors"], p["time_horizon"],
-                             p["time_horizon_obst"], 0.3, 1.0)
-    for pos, vel, r, s in zip(scene["position"], scene["velocity"], scene["radius"], scene["max_speed"]):
-        sim.add_agent(tuple(pos), p["neighbor_dist"], p["max_neighbors"], p["time_horizon"],
-                      p["time_horizon_obst"], float(r), float(s), (float(vel[0]), float(vel[1])))
-    for x1, y1, x2, y2 in scene["walls"]:
-        sim.add_obstacle([(x1, y1), (x2, y2)])
-    sim.process_obstacles()
+    sim = rvo2_simulator(scene, time_step)
     n = len(scene["radius"])
     o = build_obstacles(scene["walls"][None])
     everyone = np.ones((1, n), dtype=bool)

@@ -13,7 +13,7 @@ from matplotlib import animation  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
 
 from crowdnav.sim.record import EpisodeRecord  # noqa: E402
-from crowdnav.viz.style import GOAL_COLOR, ROBOT_COLOR, WALL_COLOR, human_colors, scene_bounds  # noqa: E402
+from crowdnav.viz.style import ROBOT_COLOR, draw_scene, human_colors  # noqa: E402
 
 
 def find_ffmpeg() -> str | None:
@@ -37,15 +37,7 @@ def animate(record: EpisodeRecord, path: str | Path, fps: float | None = None) -
         path = path.with_suffix(".gif")
     fps = fps or 1.0 / record.time_step
     fig, ax = plt.subplots(figsize=(6, 6))
-    x0, x1, y0, y1 = scene_bounds(record)
-    ax.set_xlim(x0, x1)
-    ax.set_ylim(y0, y1)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    for wx1, wy1, wx2, wy2 in record.walls:
-        ax.plot([wx1, wx2], [wy1, wy2], color=WALL_COLOR, linewidth=4, solid_capstyle="round")
-    ax.plot(*record.robot_goal, marker="*", markersize=16, color=GOAL_COLOR, linestyle="none")
+    draw_scene(ax, record)
     colors = human_colors(record)
     humans = [ax.add_patch(Circle(record.human_position[0, i], record.human_radius[i], color=c, alpha=0.8))
               for i, c in enumerate(colors)]

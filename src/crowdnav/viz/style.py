@@ -35,3 +35,16 @@ def scene_bounds(record: EpisodeRecord, margin: float = 1.0) -> tuple[float, flo
     xy = np.concatenate(points)
     (x0, y0), (x1, y1) = xy.min(axis=0) - margin, xy.max(axis=0) + margin
     return float(x0), float(x1), float(y0), float(y1)
+
+
+def draw_scene(ax, record: EpisodeRecord) -> None:
+    """Axes limits and labels, walls and the robot's goal: what every picture of an episode shows."""
+    x0, x1, y0, y1 = scene_bounds(record)
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    for wx1, wy1, wx2, wy2 in record.walls:
+        ax.plot([wx1, wx2], [wy1, wy2], color=WALL_COLOR, linewidth=4, solid_capstyle="round")
+    ax.plot(*record.robot_goal, marker="*", markersize=16, color=GOAL_COLOR, linestyle="none", label="goal")

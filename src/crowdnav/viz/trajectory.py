@@ -11,21 +11,14 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
 
 from crowdnav.sim.record import EpisodeRecord  # noqa: E402
-from crowdnav.viz.style import GOAL_COLOR, ROBOT_COLOR, WALL_COLOR, human_colors, scene_bounds  # noqa: E402
+from crowdnav.viz.style import ROBOT_COLOR, draw_scene, human_colors  # noqa: E402
 
 
 def plot_trajectories(record: EpisodeRecord, path: str | Path, stamp_every: float = 2.0) -> Path:
     """Save a PNG of the episode; discs mark positions every `stamp_every` seconds, labelled with the time."""
     path = Path(path)
     fig, ax = plt.subplots(figsize=(7, 7))
-    x0, x1, y0, y1 = scene_bounds(record)
-    ax.set_xlim(x0, x1)
-    ax.set_ylim(y0, y1)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    for x1_, y1_, x2_, y2_ in record.walls:
-        ax.plot([x1_, x2_], [y1_, y2_], color=WALL_COLOR, linewidth=4, solid_capstyle="round")
+    draw_scene(ax, record)
     every = max(1, round(stamp_every / record.time_step))
     stamps = range(0, record.robot_position.shape[0], every)
     for i, color in enumerate(human_colors(record)):
@@ -42,7 +35,6 @@ def plot_trajectories(record: EpisodeRecord, path: str | Path, stamp_every: floa
     ax.add_patch(Circle(robot[-1], record.robot_radius, color=ROBOT_COLOR, alpha=0.9))
     if record.outcome.name == "COLLISION":
         ax.plot(*robot[-1], marker="x", markersize=14, color="black", linestyle="none", label="collision")
-    ax.plot(*record.robot_goal, marker="*", markersize=16, color=GOAL_COLOR, linestyle="none", label="goal")
     ax.set_title(f"episode {record.seed}: {record.outcome.name.lower()} after {record.duration:.2f} s")
     ax.legend(loc="upper right")
     fig.tight_layout()

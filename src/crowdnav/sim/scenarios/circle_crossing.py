@@ -36,9 +36,12 @@ class CircleCrossing:
         v_prefs = []
         for _ in range(self.config.num_humans):
             radius, v_pref = human_attributes(rng, self.config)
-            place_circle_crosser(rng, placement, radius, v_pref, r)
+            self.place_human(rng, placement, radius, v_pref)
             v_prefs.append(v_pref)
         return episode(placement, v_prefs, self.robot, np.pi / 2)
+
+    def place_human(self, rng: np.random.Generator, placement: Placement, radius: float, v_pref: float) -> None:
+        place_circle_crosser(rng, placement, radius, v_pref, self.config.circle_radius)
 
     def new_goal(self, rng: np.random.Generator, position: np.ndarray) -> np.ndarray:
         angle = rng.random() * 2 * np.pi

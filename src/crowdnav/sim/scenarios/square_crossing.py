@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from crowdnav.sim.config import RobotConfig, ScenarioConfig
-from crowdnav.sim.scenarios.base import Placement, episode, human_attributes, rejection_sample
-from crowdnav.sim.state import EpisodeStart
+from crowdnav.sim.scenarios.base import Placement, rejection_sample
+from crowdnav.sim.scenarios.circle_crossing import CircleCrossing
 
 
 def place_square_crosser(rng: np.random.Generator, placement: Placement, radius: float, width: float) -> None:
@@ -20,24 +19,11 @@ def place_square_crosser(rng: np.random.Generator, placement: Placement, radius:
     placement.add(position, goal, radius)
 
 
-class SquareCrossing:
+class SquareCrossing(CircleCrossing):
     """Robot from (0, -R) to (0, R) (R = circle_radius); humans cross a square of side `square_width`."""
 
-    max_walls = 0
-
-    def __init__(self, config: ScenarioConfig, robot: RobotConfig) -> None:
-        self.config, self.robot = config, robot
-        self.max_humans = config.num_humans
-
-    def sample(self, rng: np.random.Generator) -> EpisodeStart:
-        r = self.config.circle_radius
-        placement = Placement(np.array([0.0, -r]), np.array([0.0, r]), self.robot.radius, self.config.spawn_clearance)
-        v_prefs = []
-        for _ in range(self.config.num_humans):
-            radius, v_pref = human_attributes(rng, self.config)
-            place_square_crosser(rng, placement, radius, self.config.square_width)
-            v_prefs.append(v_pref)
-        return episode(placement, v_prefs, self.robot, np.pi / 2)
+    def place_human(self, rng: np.random.Generator, placement: Placement, radius: float, v_pref: float) -> None:
+        place_square_crosser(rng, placement, radius, self.config.square_width)
 
     def new_goal(self, rng: np.random.Generator, position: np.ndarray) -> np.ndarray:
         width = self.config.square_width
