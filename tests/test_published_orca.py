@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from crowdnav.evaluation.runner import run_episodes
+from crowdnav.envs.rollout import run_episodes
 from crowdnav.evaluation.summary import summarize
 from crowdnav.policies import make_policy
 from crowdnav.presets import load_preset

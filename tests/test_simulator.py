@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from crowdnav.envs.observation import observe
-from crowdnav.evaluation.runner import run_batch
+from crowdnav.envs.rollout import run_batch
 from crowdnav.policies import make_policy
 from crowdnav.presets import load_preset
 from crowdnav.sim.outcome import Outcome

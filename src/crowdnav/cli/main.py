@@ -19,7 +19,7 @@ def _fail(message: str) -> int:
 
 def cmd_evaluate(args: argparse.Namespace) -> int:
     from crowdnav.evaluation.artifacts import write_csv_atomic, write_json_atomic, write_run_metadata
-    from crowdnav.evaluation.runner import run_episodes
+    from crowdnav.envs.rollout import run_episodes
     from crowdnav.evaluation.summary import format_table, summarize, summary_json
     from crowdnav.policies import make_policy
     from crowdnav.presets import ConfigError, load_preset, parse_override
@@ -43,15 +43,14 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
         if size is not None and episodes > size:
             raise ConfigError(f"--episodes {episodes} exceeds the {args.split} split's {size} cases")
         seeds = [case_seed(config.splits, args.split, k) for k in range(episodes)]
-        make_policy(args.policy, config, args.safety_space)  # fail fast on a bad name
+        policy = make_policy(args.policy, config, args.safety_space, args.model)  # fails fast on bad input
     except ValueError as err:
         return _fail(str(err))
 
     if args.batch_size < 1:
         return _fail(f"--batch-size must be at least 1, got {args.batch_size}")
     try:
-        records = run_episodes(config, lambda: make_policy(args.policy, config, args.safety_space), seeds,
-                               batch_size=args.batch_size, progress=not args.quiet)
+        records = run_episodes(config, lambda: policy, seeds, batch_size=args.batch_size, progress=not args.quiet)
     except ValueError as err:  # e.g. a crowd that does not fit its scenario
         return _fail(str(err))
     metrics = [episode_metrics(r, config.gamma, config.reward.discomfort_dist) for r in records]
@@ -74,8 +73,24 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
         for r in records:
             save_record(r, out / "episodes" / f"episode_{r.seed}.npz")
         write_run_metadata(out, config, {"command": "evaluate", "policy": args.policy, "split": args.split,
-                                         "episodes": episodes, "safety_space": args.safety_space})
+                                         "episodes": episodes, "safety_space": args.safety_space,
+                                         "model": args.model})
         print(f"wrote {out / 'summary.json'}, {out / 'episodes.csv'} and {len(records)} records in {out / 'episodes'}")
+    return 0
+
+
+def cmd_train(args: argparse.Namespace) -> int:
+    from crowdnav.presets import parse_override
+    from crowdnav.training.config import load_train_config
+    from crowdnav.training.td_value import train
+
+    try:
+        overrides = dict(parse_override(text) for text in args.set)
+        config = load_train_config(args.preset, args.policy, overrides)
+        model = train(config, args.out, resume=args.resume, progress=not args.quiet)
+    except ValueError as err:
+        return _fail(str(err))
+    print(f"wrote {model} (best on validation), {Path(args.out) / 'metrics.csv'} and the checkpoint")
     return 0
 
 
@@ -141,7 +156,8 @@ def cmd_presets(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from crowdnav.policies import POLICY_NAMES
+    from crowdnav.policies import LEARNED_POLICIES, POLICY_NAMES
+    from crowdnav.training.config import TRAIN_PRESETS
     from crowdnav.sim.scenarios import SCENARIOS
     from crowdnav.sim.splits import SPLITS
 
@@ -162,10 +178,22 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                     help="override any config field, e.g. --set scenario.circle_radius=5")
     ev.add_argument("--safety-space", type=float, default=0.0, help="ORCA robot's extra radius (m)")
+    ev.add_argument("--model", default=None, help="learned policies: model file or training directory "
+                    "(default: the model shipped with crowdnav)")
     ev.add_argument("--batch-size", type=int, default=100, help="envs stepped together")
     ev.add_argument("--out", default=None, help="directory for summary.json, episodes.csv and records")
     ev.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     ev.set_defaults(func=cmd_evaluate)
+
+    tr = sub.add_parser("train", help="train a value network: imitation of ORCA, then TD learning")
+    tr.add_argument("--policy", required=True, choices=LEARNED_POLICIES)
+    tr.add_argument("--preset", default="paper", choices=sorted(TRAIN_PRESETS), help="training recipe")
+    tr.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="override a training field, e.g. --set rl_episodes=2000 or --set env_preset=square_crossing")
+    tr.add_argument("--out", required=True, help="run directory (model.pt, checkpoint.pt, metrics.csv)")
+    tr.add_argument("--resume", action="store_true", help="continue the run in --out from its checkpoint")
+    tr.add_argument("-q", "--quiet", action="store_true", help="no progress bars")
+    tr.set_defaults(func=cmd_train)
 
     sim = sub.add_parser("simulate", help="replay one episode described in a YAML or JSON scenario file")
     sim.add_argument("file")

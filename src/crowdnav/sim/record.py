@@ -14,7 +14,7 @@ from crowdnav.sim.outcome import Outcome
 class EpisodeRecord:
     """One episode of T steps with N humans and W walls.
 
-    Shapes: robot_position, robot_velocity (T+1, 2); human_position, human_velocity (T+1, N, 2);
+    Shapes: robot_position, robot_velocity (T+1, 2); robot_heading (T+1,); human_position, human_velocity (T+1, N, 2);
     reward, min_gap, step_outcome (T,); human_radius, human_group (N,); walls (W, 4).
     """
 
@@ -23,6 +23,7 @@ class EpisodeRecord:
     outcome: Outcome
     robot_position: np.ndarray
     robot_velocity: np.ndarray
+    robot_heading: np.ndarray
     robot_goal: np.ndarray
     robot_radius: float
     robot_v_pref: float
@@ -48,6 +49,7 @@ class EpisodeRecord:
             "seed": np.array(self.seed), "time_step": np.array(self.time_step),
             "outcome": np.array(self.outcome.name.lower()),
             "robot_position": self.robot_position, "robot_velocity": self.robot_velocity,
+            "robot_heading": self.robot_heading,
             "robot_goal": self.robot_goal, "robot_radius": np.array(self.robot_radius),
             "robot_v_pref": np.array(self.robot_v_pref),
             "human_position": self.human_position, "human_velocity": self.human_velocity,
@@ -79,9 +81,26 @@ def load_record(path: str | Path) -> EpisodeRecord:
             seed=int(data["seed"]), time_step=float(data["time_step"]),
             outcome=Outcome[str(data["outcome"]).upper()],
             robot_position=data["robot_position"], robot_velocity=data["robot_velocity"],
+            robot_heading=data["robot_heading"],
             robot_goal=data["robot_goal"], robot_radius=float(data["robot_radius"]),
             robot_v_pref=float(data["robot_v_pref"]),
             human_position=data["human_position"], human_velocity=data["human_velocity"],
             human_radius=data["human_radius"], human_group=data["human_group"], walls=data["walls"],
             reward=data["reward"], min_gap=data["min_gap"], step_outcome=data["step_outcome"],
         )
+
+
+def observations(record: EpisodeRecord) -> dict[str, np.ndarray]:
+    """The observation (see `crowdnav.envs.observation`) before each of the T steps, batched (T, ...).
+
+    Walls are left out: the value networks do not see them.
+    """
+    t = record.steps
+    n = record.human_radius.shape[0]
+    robot = np.concatenate([
+        record.robot_position[:t], record.robot_velocity[:t], np.full((t, 1), record.robot_radius),
+        np.broadcast_to(record.robot_goal, (t, 2)), np.full((t, 1), record.robot_v_pref),
+        record.robot_heading[:t, None]], axis=1)
+    humans = np.concatenate([record.human_position[:t], record.human_velocity[:t],
+                             np.broadcast_to(record.human_radius, (t, n))[..., None]], axis=2)
+    return {"robot": robot, "humans": humans, "human_mask": np.ones((t, n), dtype=np.int8)}

@@ -1,0 +1,62 @@
+"""Files holding trained value networks: written by training, read by the learned policies."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+from typing import Any
+
+import torch
+from torch import nn
+
+from crowdnav.policies.networks import make_network
+
+MODEL_FILE = "model.pt"  # in a training directory: the best network on validation
+PRETRAINED_DIR = Path(__file__).parent / "pretrained"
+
+
+class ModelFileError(ValueError):
+    """A model file that cannot be used."""
+
+
+def save_atomic(obj: Any, path: str | Path) -> None:
+    """torch.save to a temporary file beside `path`, then rename: a crash never leaves half a file."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    os.close(fd)
+    torch.save(obj, tmp)
+    os.replace(tmp, path)
+
+
+def save_model(path: str | Path, policy: str, network: nn.Module, info: dict[str, Any]) -> None:
+    save_atomic({"policy": policy, "state_dict": network.state_dict(), "info": info}, path)
+
+
+def load_model(path: str | Path, policy: str | None = None) -> tuple[nn.Module, dict[str, Any]]:
+    """The network stored at `path` (a model file, or a training directory holding model.pt)."""
+    path = Path(path)
+    if path.is_dir():
+        path = path / MODEL_FILE
+    try:
+        data = torch.load(path, map_location="cpu", weights_only=False)
+    except FileNotFoundError:
+        raise ModelFileError(f"no model at {path}") from None
+    except Exception as err:  # torch raises many kinds for a corrupt file
+        raise ModelFileError(f"{path} is not a crowdnav model: {err}") from None
+    if not isinstance(data, dict) or {"policy", "state_dict"} - set(data):
+        raise ModelFileError(f"{path} is not a crowdnav model (no policy or weights inside)")
+    if policy is not None and data["policy"] != policy:
+        raise ModelFileError(f"{path} holds a {data['policy']} model, not {policy}")
+    network = make_network(data["policy"])
+    try:
+        network.load_state_dict(data["state_dict"])
+    except RuntimeError as err:
+        raise ModelFileError(f"{path}: weights do not fit the {data['policy']} network: {err}") from None
+    network.eval()
+    return network, data.get("info", {})
+
+
+def pretrained_path(policy: str) -> Path:
+    return PRETRAINED_DIR / f"{policy}.pt"

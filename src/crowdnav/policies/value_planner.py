@@ -1,0 +1,106 @@
+"""One-step lookahead over the action lattice with a learned value network (CrowdNav's planner).
+
+For every env and every candidate action at once: propagate the robot by the action and the
+humans at constant velocity, score reward(s, a) + gamma^(dt * v_pref) * V(s'), and take the best
+(or, with probability epsilon, a random action). The reward is the environment's own
+`CrowdNavReward` on the same along-step gap rule, so it is exact; only the humans' next positions
+are predicted.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+import torch
+from torch import nn
+
+from crowdnav.envs.actions import holonomic_lattice
+from crowdnav.policies.base import robot_fields
+from crowdnav.policies.features import joint_features
+from crowdnav.sim.collision import step_gaps
+from crowdnav.sim.outcome import COLLISION, RUNNING, SUCCESS
+from crowdnav.sim.reward import CrowdNavReward
+
+
+class Lookahead(NamedTuple):
+    scores: np.ndarray  # (E, A) reward + discounted next value of every action
+    rewards: np.ndarray  # (E, A)
+    values: np.ndarray  # (E, A) V(s') of every action
+    attention: np.ndarray | None  # (E, N) attention over humans in the current state (SARL family)
+
+
+def evaluate_states(network: nn.Module, robot: np.ndarray, humans: np.ndarray, mask: np.ndarray,
+                    ) -> dict[str, torch.Tensor]:
+    """Forward a batch of observation rows (B, 9), (B, N, 5), (B, N) through the network."""
+    self_state, human_states = joint_features(robot, humans, mask, network.with_local_map)
+    return network(torch.as_tensor(self_state, dtype=torch.float32),
+                   torch.as_tensor(human_states, dtype=torch.float32), torch.as_tensor(mask))
+
+
+class ValuePlanner:
+    """Greedy one-step lookahead on a value network; holonomic robots, CrowdNav's 81 actions.
+
+    Args:
+        network: value network (CADRL, LSTMRL, SARL, LMSARL).
+        time_step: seconds. gamma: discount per second at v_pref. reward_fn: the env's reward.
+        v_pref: the robot's preferred speed (m/s), which scales the lattice.
+        epsilon: probability of a uniformly random action (training exploration).
+        rng: generator for exploration.
+    """
+
+    def __init__(self, network: nn.Module, time_step: float, gamma: float, reward_fn: CrowdNavReward,
+                 v_pref: float = 1.0, epsilon: float = 0.0, rng: np.random.Generator | None = None) -> None:
+        self.network = network
+        self.time_step = time_step
+        self.gamma = gamma
+        self.reward_fn = reward_fn
+        self.actions = holonomic_lattice(v_pref)
+        self.epsilon = epsilon
+        self.rng = rng or np.random.default_rng(0)
+
+    def lookahead(self, obs: dict[str, np.ndarray]) -> Lookahead:
+        robot = robot_fields(obs)
+        humans, mask = obs["humans"], obs["human_mask"].astype(bool)
+        e, n = mask.shape
+        a = len(self.actions)
+        dt = self.time_step
+        velocity = np.broadcast_to(self.actions, (e, a, 2))  # (E, A, 2)
+
+        # Reward of every action: the env's gap rule with the humans' current velocities.
+        gaps = np.empty((e * a, n))
+        human_pos = np.repeat(humans[..., 0:2], a, axis=0)
+        human_vel = np.repeat(humans[..., 2:4], a, axis=0)
+        step_gaps(np.repeat(robot["position"], a, axis=0), velocity.reshape(-1, 2), np.repeat(robot["radius"], a),
+                  human_pos, human_vel, np.repeat(humans[..., 4], a, axis=0), np.repeat(mask, a, axis=0), dt, gaps)
+        min_gap = gaps.min(axis=1) if n else np.full(e * a, np.inf)
+        end = robot["position"][:, None] + velocity * dt  # (E, A, 2)
+        reached = (np.hypot(*(end - robot["goal"][:, None]).transpose(2, 0, 1)) < robot["radius"][:, None]).reshape(-1)
+        outcome = np.where(min_gap < 0, COLLISION, np.where(reached, SUCCESS, RUNNING))
+        rewards, _ = self.reward_fn(outcome, min_gap, dt)
+
+        # Next joint states, all actions of all envs in one forward pass.
+        next_robot = np.repeat(obs["robot"], a, axis=0).copy()
+        next_robot[:, 0:2] = end.reshape(-1, 2)
+        next_robot[:, 2:4] = velocity.reshape(-1, 2)
+        next_humans = np.repeat(humans, a, axis=0).copy()
+        next_humans[..., 0:2] += next_humans[..., 2:4] * dt
+        with torch.no_grad():
+            values = evaluate_states(self.network, next_robot, next_humans, np.repeat(mask, a, axis=0))["value"]
+            now = evaluate_states(self.network, obs["robot"], humans, mask)
+        values = values.numpy().astype(np.float64).reshape(e, a)
+        discount = self.gamma ** (dt * robot["v_pref"])[:, None]
+        rewards = rewards.reshape(e, a)
+        attention = now["attention"].numpy() if "attention" in now else None
+        return Lookahead(rewards + discount * values, rewards, values, attention)
+
+    def act_indices(self, obs: dict[str, np.ndarray]) -> np.ndarray:
+        """Index (E,) of the chosen lattice action in each env."""
+        best = self.lookahead(obs).scores.argmax(axis=1)
+        if self.epsilon > 0:
+            explore = self.rng.random(best.shape[0]) < self.epsilon
+            best = np.where(explore, self.rng.integers(0, len(self.actions), best.shape[0]), best)
+        return best
+
+    def act(self, obs: dict[str, np.ndarray]) -> np.ndarray:
+        return self.actions[self.act_indices(obs)]

@@ -1,0 +1,266 @@
+"""Value-network training as CrowdNav does it: imitation of ORCA, then TD learning with replay.
+
+Read top to bottom: `train` runs the imitation phase (ORCA demonstrations turned into discounted
+returns, fitted by regression), then the RL phase (epsilon-greedy lookahead rollouts of many envs
+in lockstep, TD targets from a target network, replayed SGD batches, periodic validation that
+keeps the best network, and checkpoints from which an interrupted run resumes exactly).
+"""
+
+from __future__ import annotations
+
+import copy
+import csv
+import logging
+import math
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+import yaml
+from torch import nn
+from tqdm.auto import tqdm
+
+import crowdnav
+from crowdnav.envs.rollout import run_batch, run_episodes
+from crowdnav.policies.features import ROBOT_DIM, joint_features
+from crowdnav.policies.networks import make_network
+from crowdnav.policies import make_policy
+from crowdnav.policies.value_planner import ValuePlanner, evaluate_states
+from crowdnav.presets import load_preset
+from crowdnav.sim.config import SimConfig
+from crowdnav.sim.metrics import episode_metrics
+from crowdnav.sim.outcome import Outcome
+from crowdnav.sim.record import EpisodeRecord, observations
+from crowdnav.sim.simulator import CrowdSimulator, make_reward
+from crowdnav.sim.splits import case_seed, random_train_seed
+from crowdnav.policies.model_files import MODEL_FILE, save_atomic, save_model
+from crowdnav.training.config import TrainConfig
+from crowdnav.training.replay import ReplayMemory
+from crowdnav.training.targets import discounted_returns, td_targets
+
+log = logging.getLogger(__name__)
+CHECKPOINT_FILE = "checkpoint.pt"  # everything needed to resume
+LOG_FIELDS = ["phase", "episodes", "loss", "epsilon", "val_success", "val_collision", "val_return",
+              "val_time_to_goal", "seconds"]
+
+
+def sim_configs(config: TrainConfig) -> tuple[SimConfig, SimConfig]:
+    """(training setting, validation setting): CADRL trains against fewer humans than it meets."""
+    val = load_preset(config.env_preset, config.env_overrides)
+    overrides = dict(config.env_overrides)
+    if config.train_humans is not None:
+        overrides["scenario.num_humans"] = config.train_humans
+    return load_preset(config.env_preset, overrides), val
+
+
+def max_steps(sim_config: SimConfig) -> int:
+    return math.ceil(sim_config.time_limit / sim_config.time_step - 1e-9)
+
+
+def record_features(network: nn.Module, record: EpisodeRecord) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    obs = observations(record)
+    mask = obs["human_mask"].astype(bool)
+    robot, humans = joint_features(obs["robot"], obs["humans"], mask, network.with_local_map)
+    return robot, humans, mask
+
+
+def next_state_values(target: nn.Module, record: EpisodeRecord) -> np.ndarray:
+    """Target network values of s_1 ... s_T of one episode (T,), the last one unused."""
+    obs = observations(record)
+    with torch.no_grad():
+        values = evaluate_states(target, obs["robot"][1:], obs["humans"][1:], obs["human_mask"][1:].astype(bool))
+    return np.append(values["value"].numpy().astype(np.float64), 0.0)
+
+
+def sgd_step(network: nn.Module, optimizer: torch.optim.Optimizer, batch: tuple[np.ndarray, ...]) -> float:
+    robot, humans, mask, target = (torch.from_numpy(x) for x in batch)
+    value = network(robot, humans, mask)["value"]
+    loss = nn.functional.mse_loss(value, target)
+    optimizer.zero_grad()
+    loss.backward()
+    optimizer.step()
+    return float(loss.item())
+
+
+def validate(network: nn.Module, config: SimConfig, episodes: int) -> dict[str, float]:
+    """Greedy lookahead on the first `episodes` validation cases."""
+    planner = ValuePlanner(network, config.time_step, config.gamma, make_reward(config), config.robot.v_pref)
+    seeds = [case_seed(config.splits, "val", k) for k in range(episodes)]
+    records = run_episodes(config, lambda: planner, seeds, batch_size=episodes, progress=False)
+    metrics = [episode_metrics(r, config.gamma, config.reward.discomfort_dist) for r in records]
+    success = [m.time for m in metrics if m.outcome == Outcome.SUCCESS]
+    return {
+        "val_success": len(success) / len(metrics),
+        "val_collision": sum(m.outcome == Outcome.COLLISION for m in metrics) / len(metrics),
+        "val_return": float(np.mean([m.discounted_return for m in metrics])),
+        "val_time_to_goal": float(np.mean(success)) if success else float("nan"),
+    }
+
+
+class Run:
+    """Everything a training run holds, saved whole in checkpoints."""
+
+    def __init__(self, config: TrainConfig) -> None:
+        self.config = config
+        self.train_sim, self.val_sim = sim_configs(config)
+        torch.manual_seed(config.seed)
+        self.rng = np.random.default_rng(config.seed)
+        self.network = make_network(config.policy)
+        self.target = copy.deepcopy(self.network)
+        probe = joint_features(np.zeros((1, 9)), np.zeros((1, 1, 5)), np.ones((1, 1), bool),
+                               self.network.with_local_map)[1]
+        max_humans = CrowdSimulator(self.train_sim, 1).scenario.max_humans
+        self.memory = ReplayMemory(config.capacity, max(max_humans, 1), ROBOT_DIM, probe.shape[-1])
+        self.optimizer = torch.optim.SGD(self.network.parameters(), lr=config.il_learning_rate, momentum=0.9)
+        self.phase, self.episodes, self.best, self.seconds = "il", 0, -math.inf, 0.0
+
+    def state_dict(self) -> dict[str, Any]:
+        return {"network": self.network.state_dict(), "target": self.target.state_dict(),
+                "optimizer": self.optimizer.state_dict(), "memory": self.memory.state_dict(),
+                "rng": self.rng.bit_generator.state, "torch_rng": torch.get_rng_state(),
+                "phase": self.phase, "episodes": self.episodes, "best": self.best, "seconds": self.seconds,
+                "config": self.config.model_dump()}
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        if state["config"] != self.config.model_dump():
+            raise ValueError("the checkpoint was written with another training config; start a new run "
+                             "directory or pass the same options")
+        self.network.load_state_dict(state["network"])
+        self.target.load_state_dict(state["target"])
+        self.optimizer.load_state_dict(state["optimizer"])
+        self.memory.load_state_dict(state["memory"])
+        self.rng.bit_generator.state = state["rng"]
+        torch.set_rng_state(state["torch_rng"])
+        self.phase, self.episodes, self.best, self.seconds = (state[k] for k in ("phase", "episodes", "best", "seconds"))
+
+    @property
+    def step_discount(self) -> float:
+        c = self.train_sim
+        return c.gamma ** (c.time_step * c.robot.v_pref)
+
+
+def write_run_files(out: Path, run: Run) -> None:
+    info = {"crowdnav_version": crowdnav.__version__, "train_config": run.config.model_dump(mode="json"),
+            "train_setting": run.train_sim.model_dump(mode="json"), "eval_setting": run.val_sim.model_dump(mode="json")}
+    (out / "train_config.yaml").write_text(yaml.safe_dump(info, sort_keys=False))
+
+
+def append_log(out: Path, row: dict[str, Any]) -> None:
+    path = out / "metrics.csv"
+    new = not path.exists()
+    with path.open("a", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=LOG_FIELDS)
+        if new:
+            writer.writeheader()
+        writer.writerow({k: row.get(k, "") for k in LOG_FIELDS})
+
+
+def imitation_phase(run: Run, out: Path, progress: bool) -> None:
+    start = time.perf_counter()
+    c, sim = run.config, run.train_sim
+    demonstrator = make_policy("orca", sim, c.il_safety_space)
+    seeds = [random_train_seed(run.rng, sim.splits) for _ in range(c.il_episodes)]
+    records = run_episodes(sim, lambda: demonstrator, seeds, batch_size=100, max_steps=max_steps(sim), progress=progress)
+    for record in records:
+        if record.outcome in (Outcome.SUCCESS, Outcome.COLLISION):  # CrowdNav skips timeouts
+            run.memory.push(*record_features(run.network, record),
+                            discounted_returns(record.reward, run.step_discount).astype(np.float32))
+    loss = math.nan
+    if run.memory.size:
+        batches = max(1, run.memory.size // c.batch_size)
+        for _ in tqdm(range(c.il_epochs), desc="imitation epochs", disable=not progress):
+            loss = float(np.mean([sgd_step(run.network, run.optimizer, run.memory.sample(run.rng, c.batch_size))
+                                  for _ in range(batches)]))
+    run.target.load_state_dict(run.network.state_dict())
+    run.phase = "rl"
+    for group in run.optimizer.param_groups:
+        group["lr"] = c.rl_learning_rate
+    run.seconds += time.perf_counter() - start
+    row = {"phase": "il", "episodes": 0, "loss": loss, **validate(run.network, run.val_sim, c.val_episodes)}
+    keep_best(run, out, row)
+    append_log(out, row | {"seconds": round(run.seconds, 1)})
+
+
+def keep_best(run: Run, out: Path, row: dict[str, Any]) -> None:
+    """Save the network when validation beats the best so far (success first, then return)."""
+    score = row["val_success"] * 1000 + row["val_return"]
+    if score > run.best:
+        run.best = score
+        save_model(out / MODEL_FILE, run.config.policy, run.network,
+                   {"episodes": run.episodes, "phase": row["phase"], **{k: v for k, v in row.items() if k.startswith("val_")},
+                    "train_config": run.config.model_dump(mode="json")})
+
+
+def crossed(before: int, after: int, every: int) -> bool:
+    return after // every > before // every
+
+
+def rl_phase(run: Run, out: Path, progress: bool, stop_after: int | None) -> None:
+    c, sim = run.config, run.train_sim
+    simulator = CrowdSimulator(sim, c.envs)
+    planner = ValuePlanner(run.network, sim.time_step, sim.gamma, make_reward(sim), sim.robot.v_pref, rng=run.rng)
+    bar = tqdm(total=c.rl_episodes, initial=run.episodes, desc="RL episodes", disable=not progress)
+    losses: list[float] = []
+    while run.episodes < c.rl_episodes:
+        start = time.perf_counter()
+        fraction = min(1.0, run.episodes / c.epsilon_decay_episodes)
+        planner.epsilon = c.epsilon_start + (c.epsilon_end - c.epsilon_start) * fraction
+        count = min(c.envs, c.rl_episodes - run.episodes)
+        seeds = [random_train_seed(run.rng, sim.splits) for _ in range(c.envs)]
+        run.network.eval()
+        records = run_batch(simulator, planner, seeds, max_steps(sim))[:count]
+        run.network.train()
+        for record in records:
+            if record.steps:
+                targets = td_targets(record.reward, next_state_values(run.target, record), run.step_discount)
+                run.memory.push(*record_features(run.network, record), targets.astype(np.float32))
+        losses += [sgd_step(run.network, run.optimizer, run.memory.sample(run.rng, c.batch_size))
+                   for _ in range(c.batches_per_episode * count)]
+        before, run.episodes = run.episodes, run.episodes + count
+        run.seconds += time.perf_counter() - start
+        bar.update(count)
+        if crossed(before, run.episodes, c.target_update_episodes):
+            run.target.load_state_dict(run.network.state_dict())
+        if crossed(before, run.episodes, c.val_every_episodes) or run.episodes >= c.rl_episodes:
+            row = {"phase": "rl", "episodes": run.episodes, "loss": float(np.mean(losses)) if losses else math.nan,
+                   "epsilon": planner.epsilon, **validate(run.network, run.val_sim, c.val_episodes)}
+            losses = []
+            keep_best(run, out, row)
+            append_log(out, row | {"seconds": round(run.seconds, 1)})
+            bar.set_postfix(val_success=row["val_success"])
+        if crossed(before, run.episodes, c.checkpoint_every_episodes) or run.episodes >= c.rl_episodes:
+            save_atomic(run.state_dict(), out / CHECKPOINT_FILE)
+        if stop_after is not None and run.episodes >= stop_after:
+            break
+    bar.close()
+
+
+def train(config: TrainConfig, out_dir: str | Path, resume: bool = False, progress: bool = True,
+          stop_after: int | None = None) -> Path:
+    """Train a value network into `out_dir` (model.pt, checkpoint.pt, metrics.csv, train_config.yaml).
+
+    Args:
+        resume: continue from `out_dir/checkpoint.pt` (the same config is required).
+        stop_after: stop (after checkpointing) once this many RL episodes are done, as an
+            interruption would; a later `resume=True` call continues the same run.
+
+    Returns:
+        The path of the best model.
+    """
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    run = Run(config)
+    checkpoint = out / CHECKPOINT_FILE
+    if resume and checkpoint.exists():
+        run.load_state_dict(torch.load(checkpoint, map_location="cpu", weights_only=False))
+        log.info("resumed %s at %d RL episodes", out, run.episodes)
+    elif checkpoint.exists() or (out / "metrics.csv").exists():
+        raise ValueError(f"{out} already holds a training run: pass --resume to continue it or pick a new --out")
+    write_run_files(out, run)
+    if run.phase == "il":
+        imitation_phase(run, out, progress)
+        save_atomic(run.state_dict(), checkpoint)
+    rl_phase(run, out, progress, stop_after)
+    return out / MODEL_FILE
