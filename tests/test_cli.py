@@ -138,3 +138,30 @@ def test_simulate_unreadable_or_not_yaml(tmp_path, capsys):
     bad.write_text("humans: [unclosed")
     assert main(["simulate", str(bad), "--steps", "1", "--out", str(tmp_path / "o.npz")]) == 2
     assert "not valid YAML" in capsys.readouterr().err
+
+
+def test_shipped_sarl_evaluates_without_training(tmp_path):
+    assert main(["evaluate", "--policy", "sarl", "--episodes", "10", "--out", str(tmp_path), "-q"]) == 0
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["episodes"] == 10 and summary["success_rate"] > 0.5
+
+
+def test_learned_policy_without_a_model_or_with_a_bad_one_is_a_clear_error(tmp_path, capsys):
+    assert main(["evaluate", "--policy", "lm_sarl", "--episodes", "2"]) == 2
+    assert "crowdnav train --policy lm_sarl" in capsys.readouterr().err
+    junk = tmp_path / "junk.pt"
+    junk.write_bytes(b"not a model")
+    assert main(["evaluate", "--policy", "sarl", "--model", str(junk), "--episodes", "2"]) == 2
+    assert "is not a crowdnav model" in capsys.readouterr().err
+
+
+def test_train_cli_writes_a_run_and_refuses_to_overwrite_it(tmp_path, capsys):
+    out = tmp_path / "run"
+    assert main(["train", "--policy", "lstm_rl", "--preset", "smoke", "--out", str(out), "-q"]) == 0
+    assert {"model.pt", "checkpoint.pt", "metrics.csv", "train_config.yaml"} <= {p.name for p in out.iterdir()}
+    assert main(["evaluate", "--policy", "lstm_rl", "--model", str(out), "--episodes", "3", "-q"]) == 0
+    capsys.readouterr()
+    assert main(["train", "--policy", "lstm_rl", "--preset", "smoke", "--out", str(out), "-q"]) == 2
+    assert "--resume" in capsys.readouterr().err
+    assert main(["train", "--policy", "sarl", "--set", "rl_episodes=-5", "--out", str(tmp_path / "x")]) == 2
+    assert "rl_episodes" in capsys.readouterr().err

@@ -59,7 +59,8 @@ class ValuePlanner:
         self.epsilon = epsilon
         self.rng = rng or np.random.default_rng(0)
 
-    def lookahead(self, obs: dict[str, np.ndarray]) -> Lookahead:
+    def lookahead(self, obs: dict[str, np.ndarray], with_attention: bool = False) -> Lookahead:
+        """Scores of every action in every env; `with_attention` also weighs the current humans."""
         robot = robot_fields(obs)
         humans, mask = obs["humans"], obs["human_mask"].astype(bool)
         e, n = mask.shape
@@ -85,13 +86,15 @@ class ValuePlanner:
         next_robot[:, 2:4] = velocity.reshape(-1, 2)
         next_humans = np.repeat(humans, a, axis=0).copy()
         next_humans[..., 0:2] += next_humans[..., 2:4] * dt
-        with torch.no_grad():
+        attention = None
+        with torch.inference_mode():
             values = evaluate_states(self.network, next_robot, next_humans, np.repeat(mask, a, axis=0))["value"]
-            now = evaluate_states(self.network, obs["robot"], humans, mask)
+            if with_attention:
+                now = evaluate_states(self.network, obs["robot"], humans, mask)
+                attention = now["attention"].numpy() if "attention" in now else None
         values = values.numpy().astype(np.float64).reshape(e, a)
         discount = self.gamma ** (dt * robot["v_pref"])[:, None]
         rewards = rewards.reshape(e, a)
-        attention = now["attention"].numpy() if "attention" in now else None
         return Lookahead(rewards + discount * values, rewards, values, attention)
 
     def act_indices(self, obs: dict[str, np.ndarray]) -> np.ndarray:

@@ -44,8 +44,8 @@ class TrainConfig(BaseModel):
 TRAIN_PRESETS: dict[str, dict[str, Any]] = {
     "paper": {},
     # Fewer, larger-batch updates on the same number of episodes; see RESULTS.md for what it reaches.
-    "fast": {"il_episodes": 1000, "il_epochs": 20, "rl_episodes": 3000, "batches_per_episode": 10,
-             "envs": 25, "val_every_episodes": 500, "epsilon_decay_episodes": 1500},
+    "fast": {"il_epochs": 10, "rl_episodes": 5000, "batches_per_episode": 10, "envs": 25,
+             "val_every_episodes": 500, "epsilon_decay_episodes": 2000},
     # Seconds-long run for tests and smoke checks.
     "smoke": {"il_episodes": 20, "il_epochs": 2, "rl_episodes": 20, "batches_per_episode": 2, "envs": 10,
               "val_every_episodes": 10, "val_episodes": 10, "target_update_episodes": 10,

@@ -1,0 +1,50 @@
+"""A tiny training run learns something, and resuming from a checkpoint continues the same run."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+
+from crowdnav.policies.model_files import load_model
+from crowdnav.training.config import load_train_config
+from crowdnav.training.td_value import CHECKPOINT_FILE, Run, train, validate
+
+
+def test_tiny_training_beats_untrained_networks(tmp_path):
+    # One human, so that a few hundred demonstrations teach the value; the RL phase is the smoke one.
+    overrides = {"il_episodes": 300, "il_epochs": 40, "il_learning_rate": 0.02,
+                 "env_overrides": {"scenario.num_humans": 1}}
+    config = load_train_config("smoke", "sarl", overrides)
+    # Untrained planners range from hopeless to lucky with their initial weights: take several.
+    untrained = [validate(Run(config.model_copy(update={"seed": s})).network, Run(config).val_sim, 20)
+                 for s in range(6)]
+    trained, _ = load_model(train(config, tmp_path, progress=False), "sarl")
+    after = validate(trained, Run(config).val_sim, 20)
+    assert after["val_return"] > np.mean([u["val_return"] for u in untrained])
+    assert after["val_success"] > np.mean([u["val_success"] for u in untrained])
+    assert (tmp_path / "metrics.csv").read_text().count("\n") >= 3
+    assert (tmp_path / "train_config.yaml").exists()
+
+
+def test_resume_continues_the_same_run(tmp_path):
+    config = load_train_config("smoke", "cadrl")
+    whole = tmp_path / "whole"
+    train(config, whole, progress=False)
+    split = tmp_path / "split"
+    train(config, split, progress=False, stop_after=10)  # as if interrupted after 10 RL episodes
+    assert torch.load(split / CHECKPOINT_FILE, weights_only=False)["episodes"] == 10
+    train(config, split, resume=True, progress=False)
+    a = torch.load(whole / CHECKPOINT_FILE, weights_only=False)["network"]
+    b = torch.load(split / CHECKPOINT_FILE, weights_only=False)["network"]
+    for key in a:
+        torch.testing.assert_close(a[key], b[key], rtol=0, atol=0)
+
+
+def test_a_run_directory_is_never_overwritten(tmp_path):
+    config = load_train_config("smoke", "cadrl")
+    train(config, tmp_path, progress=False, stop_after=10)
+    saved = (tmp_path / CHECKPOINT_FILE).read_bytes()
+    with pytest.raises(ValueError, match="--resume"):
+        train(config, tmp_path, progress=False)
+    assert (tmp_path / CHECKPOINT_FILE).read_bytes() == saved

@@ -1,0 +1,78 @@
+"""Value networks: shapes, masking of padded humans, attention, CADRL's worst pair."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+
+from crowdnav.policies.features import joint_features, local_maps
+from crowdnav.policies.networks import NETWORKS, make_network
+
+
+def batch(rng, b=4, n=5, with_local_map=False):
+    robot = np.concatenate([rng.uniform(-4, 4, (b, 2)), rng.uniform(-1, 1, (b, 2)), np.full((b, 1), 0.3),
+                            rng.uniform(-4, 4, (b, 2)), np.ones((b, 1)), rng.uniform(-3, 3, (b, 1))], axis=1)
+    humans = np.concatenate([rng.uniform(-4, 4, (b, n, 2)), rng.uniform(-1, 1, (b, n, 2)), np.full((b, n, 1), 0.3)], axis=2)
+    mask = np.ones((b, n), bool)
+    return robot, humans, mask
+
+
+def value(net, robot, humans, mask):
+    s, h = joint_features(robot, humans, mask, net.with_local_map)
+    with torch.no_grad():
+        return net(torch.tensor(s, dtype=torch.float32), torch.tensor(h, dtype=torch.float32), torch.tensor(mask))
+
+
+@pytest.mark.parametrize("name", sorted(NETWORKS))
+def test_value_shape_and_padding_never_changes_the_value(name):
+    torch.manual_seed(0)
+    net = make_network(name).eval()
+    robot, humans, mask = batch(np.random.default_rng(0))
+    out = value(net, robot, humans, mask)
+    assert out["value"].shape == (4,)
+    # Three padding humans with arbitrary (masked) contents.
+    pad = np.random.default_rng(1).uniform(-3, 3, (4, 3, 5))
+    padded = value(net, robot, np.concatenate([humans, pad], axis=1), np.concatenate([mask, np.zeros((4, 3), bool)], axis=1))
+    torch.testing.assert_close(padded["value"], out["value"], rtol=1e-5, atol=1e-6)
+
+
+@pytest.mark.parametrize("name", ["sarl", "lm_sarl"])
+def test_attention_sums_to_one_over_real_humans(name):
+    torch.manual_seed(0)
+    net = make_network(name).eval()
+    robot, humans, mask = batch(np.random.default_rng(2))
+    mask[0, 3:] = False
+    mask[1, :] = False  # nobody around: no attention at all
+    out = value(net, robot, humans, mask)
+    attention = out["attention"].numpy()
+    np.testing.assert_allclose(attention[[0, 2, 3]].sum(axis=1), 1.0, rtol=1e-6)
+    assert (attention[~mask] == 0).all()
+    assert np.isfinite(out["value"].numpy()).all()
+
+
+def test_cadrl_values_a_crowd_by_its_worst_pair():
+    torch.manual_seed(0)
+    net = make_network("cadrl").eval()
+    robot, humans, mask = batch(np.random.default_rng(3))
+    crowd = value(net, robot, humans, mask)["value"]
+    singles = torch.stack([value(net, robot, humans[:, i:i + 1], mask[:, i:i + 1])["value"] for i in range(5)], dim=1)
+    torch.testing.assert_close(crowd, singles.min(dim=1).values)
+
+
+def test_lstm_rl_reads_humans_by_distance_not_by_index():
+    torch.manual_seed(0)
+    net = make_network("lstm_rl").eval()
+    robot, humans, mask = batch(np.random.default_rng(4))
+    shuffled = humans[:, np.random.default_rng(5).permutation(5)]
+    torch.testing.assert_close(value(net, robot, shuffled, mask)["value"], value(net, robot, humans, mask)["value"])
+
+
+def test_local_map_marks_a_neighbour_ahead_in_the_walkers_frame():
+    # Human 0 walks along +y; human 1 stands 0.5 m ahead of it, walking along +x.
+    humans = np.array([[[0.0, 0.0, 0.0, 1.0, 0.3], [0.0, 0.5, 1.0, 0.0, 0.3]]])
+    maps = local_maps(humans, np.ones((1, 2), bool))[0, 0].reshape(3, 4, 4)  # channel, gy, gx
+    # Ahead in walker 0's frame is +x' -> cell gx = floor(0.5 + 2) = 2, gy = floor(0 + 2) = 2.
+    assert maps[0, 2, 2] == 1.0 and maps[0].sum() == 1.0
+    # Its velocity (+x in the world) is -y' in walker 0's frame.
+    np.testing.assert_allclose(maps[1:, 2, 2], [0.0, -1.0], atol=1e-12)
