@@ -165,3 +165,26 @@ def test_train_cli_writes_a_run_and_refuses_to_overwrite_it(tmp_path, capsys):
     assert "--resume" in capsys.readouterr().err
     assert main(["train", "--policy", "sarl", "--set", "rl_episodes=-5", "--out", str(tmp_path / "x")]) == 2
     assert "rl_episodes" in capsys.readouterr().err
+
+
+def test_render_annotates_with_the_planners_attention_and_action_values(tmp_path):
+    assert main(["evaluate", "--policy", "sarl", "--episodes", "1", "--out", str(tmp_path), "-q"]) == 0
+    assert main(["render", str(tmp_path), "--episode", "100", "--policy", "sarl", "--format", "gif",
+                 "--out", str(tmp_path / "annotated")]) == 0
+    assert (tmp_path / "annotated.gif").stat().st_size > 1000
+
+
+def test_planner_annotations_cover_every_step():
+    from crowdnav.envs.rollout import run_episodes
+    from crowdnav.evaluation.annotate import annotate
+    from crowdnav.policies import load_planner
+    from crowdnav.presets import load_preset
+
+    config = load_preset("crowdnav")
+    planner = load_planner("sarl", config)
+    record = run_episodes(config, lambda: planner, [100], progress=False)[0]
+    notes = annotate(record, planner)
+    assert notes.action_scores.shape == (record.steps, 81)
+    np.testing.assert_allclose(notes.attention.sum(axis=1), 1.0, rtol=1e-5)
+    # The recorded first action is the one the planner scored best.
+    np.testing.assert_allclose(notes.actions[notes.action_scores[0].argmax()], record.robot_velocity[1])

@@ -133,14 +133,26 @@ def cmd_render(args: argparse.Namespace) -> int:
         record = load_record(source)
     except (ValueError, FileNotFoundError) as err:
         return _fail(str(err))
+    notes = {}
+    if args.policy is not None:
+        from crowdnav.evaluation.annotate import annotate
+        from crowdnav.policies import load_planner
+        from crowdnav.presets import load_preset
+
+        try:
+            planner = load_planner(args.policy, load_preset(args.preset), args.model)
+        except ValueError as err:
+            return _fail(str(err))
+        a = annotate(record, planner)
+        notes = {"attention": a.attention, "action_scores": a.action_scores, "actions": a.actions}
     out = Path(args.out) if args.out else source.with_suffix("")
     written = []
     if args.format in ("png", "all"):
         written.append(plot_trajectories(record, out.with_suffix(".png")))
     if args.format in ("mp4", "all"):
-        written.append(animate(record, out.with_suffix(".mp4")))
+        written.append(animate(record, out.with_suffix(".mp4"), **notes))
     if args.format == "gif":
-        written.append(animate(record, out.with_suffix(".gif")))
+        written.append(animate(record, out.with_suffix(".gif"), **notes))
     print("wrote " + ", ".join(str(p) for p in written))
     return 0
 
@@ -206,6 +218,10 @@ def build_parser() -> argparse.ArgumentParser:
     ren.add_argument("--episode", type=int, default=None, help="seed of the episode in an --out directory")
     ren.add_argument("--format", default="all", choices=("png", "mp4", "gif", "all"))
     ren.add_argument("--out", default=None, help="output path without suffix (default: beside the record)")
+    ren.add_argument("--policy", default=None, choices=LEARNED_POLICIES,
+                     help="annotate the animation with this planner's attention and action values")
+    ren.add_argument("--model", default=None, help="model for --policy (default: the shipped one)")
+    ren.add_argument("--preset", default="crowdnav", help="setting the planner assumes (time step, reward)")
     ren.set_defaults(func=cmd_render)
 
     pre = sub.add_parser("presets", help="list the shipped presets")

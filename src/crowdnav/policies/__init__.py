@@ -53,4 +53,4 @@ def load_planner(name: str, config: SimConfig, model: str | Path | None = None) 
 
 
 __all__ = ["RobotPolicy", "ORCARobot", "SocialForceRobot", "StraightLineRobot", "ValuePlanner", "POLICY_NAMES",
-           "SCRIPTED_POLICIES", "LEARNED_POLICIES", "make_policy"]
+           "SCRIPTED_POLICIES", "LEARNED_POLICIES", "make_policy", "load_planner"]

@@ -10,6 +10,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib import animation  # noqa: E402
+import numpy as np  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
 
 from crowdnav.sim.record import EpisodeRecord  # noqa: E402
@@ -26,8 +27,15 @@ def find_ffmpeg() -> str | None:
         return shutil.which("ffmpeg")
 
 
-def animate(record: EpisodeRecord, path: str | Path, fps: float | None = None) -> Path:
+def animate(record: EpisodeRecord, path: str | Path, fps: float | None = None,
+            attention: np.ndarray | None = None, action_scores: np.ndarray | None = None,
+            actions: np.ndarray | None = None) -> Path:
     """Save an animation of the episode. `path` ending in .mp4 falls back to .gif without ffmpeg.
+
+    Args:
+        attention: (T, N) optional weight of each human, written on it and shading it.
+        action_scores, actions: (T, A) optional planner scores of the (A, 2) lattice velocities,
+            drawn as an inset around the robot's velocity space with the chosen one marked.
 
     Returns the path written (its suffix tells which format was used).
     """
@@ -45,15 +53,36 @@ def animate(record: EpisodeRecord, path: str | Path, fps: float | None = None) -
               for i in range(len(colors))]
     robot = ax.add_patch(Circle(record.robot_position[0], record.robot_radius, color=ROBOT_COLOR))
     clock = ax.text(0.02, 0.97, "", transform=ax.transAxes, va="top")
+    inset = dots = chosen = None
+    if action_scores is not None and actions is not None:
+        inset = ax.inset_axes([0.72, 0.72, 0.27, 0.27])
+        inset.set_xticks([])
+        inset.set_yticks([])
+        inset.set_title("action values", fontsize=7)
+        inset.set_aspect("equal")
+        dots = inset.scatter(actions[:, 0], actions[:, 1], c=action_scores[0], cmap="viridis", s=12)
+        (chosen,) = inset.plot([], [], marker="o", markersize=9, markerfacecolor="none", color=ROBOT_COLOR)
+    last = record.steps - 1
     ax.set_title(f"episode {record.seed}: {record.outcome.name.lower()}")
 
     def draw(t: int):
+        k = min(t, last)  # the last frame shows the end state, annotated by the last decision
         for i, disc in enumerate(humans):
             disc.center = record.human_position[t, i]
             labels[i].set_position(record.human_position[t, i])
+            if attention is not None and last >= 0:
+                labels[i].set_text(f"{attention[k, i]:.2f}")
+                disc.set_alpha(0.3 + 0.7 * attention[k, i] / max(attention[k].max(), 1e-9))
         robot.center = record.robot_position[t]
         clock.set_text(f"t = {t * record.time_step:.2f} s")
-        return [*humans, *labels, robot, clock]
+        artists = [*humans, *labels, robot, clock]
+        if dots is not None and last >= 0:
+            dots.set_array(action_scores[k])
+            dots.set_clim(action_scores[k].min(), action_scores[k].max())
+            best = actions[int(np.argmax(action_scores[k]))]
+            chosen.set_data([best[0]], [best[1]])
+            artists += [dots, chosen]
+        return artists
 
     frames = record.robot_position.shape[0]
     anim = animation.FuncAnimation(fig, draw, frames=frames, interval=1000 / fps, blit=True)

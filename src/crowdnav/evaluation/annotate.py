@@ -1,0 +1,22 @@
+"""What a lookahead planner thought along a recorded episode: attention and action values."""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from crowdnav.policies.value_planner import ValuePlanner
+from crowdnav.sim.record import EpisodeRecord, observations
+
+
+class PlannerAnnotations(NamedTuple):
+    attention: np.ndarray | None  # (T, N) weight of each human before each step (SARL family)
+    action_scores: np.ndarray  # (T, A) reward + discounted value of each lattice action
+    actions: np.ndarray  # (A, 2) the lattice velocities
+
+
+def annotate(record: EpisodeRecord, planner: ValuePlanner) -> PlannerAnnotations:
+    """Re-run the planner on every state of the record (walls aside, as the networks ignore them)."""
+    look = planner.lookahead(observations(record), with_attention=True)
+    return PlannerAnnotations(look.attention, look.scores, planner.actions)
