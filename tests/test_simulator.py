@@ -67,8 +67,7 @@ def test_discomfort_penalty():
     episode = start([((0.0, 1.0), (0.0, 1.0))], robot=((0.0, 0.0), (0.0, -8.0)))
     sim = fixed_sim(episode)
     result = sim.step(np.zeros((1, 2)))
-    gap = 1.0 - 0.6
-    assert result.reward[0] == 0.0  # 0.4 m > 0.2 m
+    assert result.reward[0] == 0.0  # gap 1.0 - 0.6 = 0.4 m > 0.2 m
     sim = fixed_sim(start([((0.0, 0.7), (0.0, 0.7))], robot=((0.0, 0.0), (0.0, -8.0))))
     result = sim.step(np.zeros((1, 2)))
     gap = 0.7 - 0.6

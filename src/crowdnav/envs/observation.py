@@ -46,7 +46,3 @@ def observe(state: WorldState) -> dict[str, np.ndarray]:
 def unbatch(obs: dict[str, np.ndarray], env: int) -> dict[str, np.ndarray]:
     return {k: v[env] for k, v in obs.items()}
 
-
-def batch(obs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-    """One env's observation with a leading axis of 1."""
-    return {k: np.asarray(v)[None] for k, v in obs.items()}

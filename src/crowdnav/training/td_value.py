@@ -33,6 +33,7 @@ from crowdnav.sim.config import SimConfig
 from crowdnav.sim.metrics import episode_metrics
 from crowdnav.sim.outcome import Outcome
 from crowdnav.sim.record import EpisodeRecord, observations
+from crowdnav.sim.scenarios import make_scenario
 from crowdnav.sim.simulator import CrowdSimulator, make_reward
 from crowdnav.sim.splits import case_seed, random_train_seed
 from crowdnav.policies.model_files import MODEL_FILE, save_atomic, save_model
@@ -111,7 +112,7 @@ class Run:
         self.target = copy.deepcopy(self.network)
         probe = joint_features(np.zeros((1, 9)), np.zeros((1, 1, 5)), np.ones((1, 1), bool),
                                self.network.with_local_map)[1]
-        max_humans = CrowdSimulator(self.train_sim, 1).scenario.max_humans
+        max_humans = make_scenario(self.train_sim.scenario, self.train_sim.robot).max_humans
         self.memory = ReplayMemory(config.capacity, max(max_humans, 1), ROBOT_DIM, probe.shape[-1])
         self.optimizer = torch.optim.SGD(self.network.parameters(), lr=config.il_learning_rate, momentum=0.9)
         self.phase, self.episodes, self.best, self.seconds = "il", 0, -math.inf, 0.0
