@@ -17,10 +17,10 @@ def test_tiny_training_beats_untrained_networks(tmp_path):
                  "env_overrides": {"scenario.num_humans": 1}}
     config = load_train_config("smoke", "sarl", overrides)
     # Untrained planners range from hopeless to lucky with their initial weights: take several.
-    untrained = [validate(Run(config.model_copy(update={"seed": s})).network, Run(config).val_sim, 20)
+    untrained = [validate(Run(config.model_copy(update={"seed": s})).network, Run(config).val_sim, 20, config.lookahead)
                  for s in range(6)]
     trained, _ = load_model(train(config, tmp_path, progress=False), "sarl")
-    after = validate(trained, Run(config).val_sim, 20)
+    after = validate(trained, Run(config).val_sim, 20, config.lookahead)
     assert after["val_return"] > np.mean([u["val_return"] for u in untrained])
     assert after["val_success"] > np.mean([u["val_success"] for u in untrained])
     assert (tmp_path / "metrics.csv").read_text().count("\n") >= 3

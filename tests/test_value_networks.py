@@ -76,3 +76,14 @@ def test_local_map_marks_a_neighbour_ahead_in_the_walkers_frame():
     assert maps[0, 2, 2] == 1.0 and maps[0].sum() == 1.0
     # Its velocity (+x in the world) is -y' in walker 0's frame.
     np.testing.assert_allclose(maps[1:, 2, 2], [0.0, -1.0], atol=1e-12)
+
+
+def test_value_inputs_ignore_the_holonomic_heading():
+    # The lookahead does not predict a holonomic robot's heading, so the value must not read it.
+    robot = np.array([[0.0, -2.0, 0.0, 0.5, 0.3, 0.0, 4.0, 1.0, 0.3]])
+    humans = np.array([[[1.0, 0.0, -0.5, 0.0, 0.3]]])
+    mask = np.ones((1, 1), bool)
+    turned = robot.copy()
+    turned[0, 8] = 2.9
+    for a, b in zip(joint_features(robot, humans, mask), joint_features(turned, humans, mask)):
+        np.testing.assert_array_equal(a, b)

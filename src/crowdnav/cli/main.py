@@ -43,7 +43,7 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
         if size is not None and episodes > size:
             raise ConfigError(f"--episodes {episodes} exceeds the {args.split} split's {size} cases")
         seeds = [case_seed(config.splits, args.split, k) for k in range(episodes)]
-        policy = make_policy(args.policy, config, args.safety_space, args.model)  # fails fast on bad input
+        policy = make_policy(args.policy, config, args.safety_space, args.model, args.lookahead)  # fails fast
     except ValueError as err:
         return _fail(str(err))
 
@@ -74,7 +74,7 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
             save_record(r, out / "episodes" / f"episode_{r.seed}.npz")
         write_run_metadata(out, config, {"command": "evaluate", "policy": args.policy, "split": args.split,
                                          "episodes": episodes, "safety_space": args.safety_space,
-                                         "model": args.model})
+                                         "model": args.model, "lookahead": getattr(getattr(policy, "transition", None), "name", None)})
         print(f"wrote {out / 'summary.json'}, {out / 'episodes.csv'} and {len(records)} records in {out / 'episodes'}")
     return 0
 
@@ -192,6 +192,8 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--safety-space", type=float, default=0.0, help="ORCA robot's extra radius (m)")
     ev.add_argument("--model", default=None, help="learned policies: model file or training directory "
                     "(default: the model shipped with crowdnav)")
+    ev.add_argument("--lookahead", default=None, choices=("simulator", "constant_velocity"),
+                    help="learned policies: how the planner predicts the humans (default: as the model was trained)")
     ev.add_argument("--batch-size", type=int, default=100, help="envs stepped together")
     ev.add_argument("--out", default=None, help="directory for summary.json, episodes.csv and records")
     ev.add_argument("-q", "--quiet", action="store_true", help="no progress bar")

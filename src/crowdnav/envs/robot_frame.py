@@ -13,7 +13,7 @@ def to_robot_frame(robot: np.ndarray, humans: np.ndarray) -> tuple[np.ndarray, n
         humans: (E, N, 5) [px, py, vx, vy, radius].
 
     Returns:
-        robot (E, 6): [distance to goal, v_pref, vx', vy', radius, heading - goal angle];
+        robot (E, 6): [distance to goal, v_pref, vx', vy', radius, heading - goal angle in [-pi, pi)];
         humans (E, N, 7): [px', py', vx', vy', radius, distance to robot, radius + robot radius].
     """
     px, py, vx, vy, radius, gx, gy, v_pref, heading = (robot[:, k] for k in range(9))
@@ -25,7 +25,8 @@ def to_robot_frame(robot: np.ndarray, humans: np.ndarray) -> tuple[np.ndarray, n
 
     rvx, rvy = rotate(vx[:, None], vy[:, None])
     goal_dist = np.hypot(gx - px, gy - py)
-    robot_out = np.stack([goal_dist, v_pref, rvx[:, 0], rvy[:, 0], radius, heading - angle], axis=1)
+    relative_heading = np.mod(heading - angle + np.pi, 2 * np.pi) - np.pi
+    robot_out = np.stack([goal_dist, v_pref, rvx[:, 0], rvy[:, 0], radius, relative_heading], axis=1)
     hx, hy = rotate(humans[..., 0] - px[:, None], humans[..., 1] - py[:, None])
     hvx, hvy = rotate(humans[..., 2], humans[..., 3])
     dist = np.hypot(humans[..., 0] - px[:, None], humans[..., 1] - py[:, None])

@@ -1,8 +1,9 @@
 """Play a robot policy over seeded episodes, many envs in lockstep, and record every episode.
 
 The policy is anything with `act(batched observation) -> (E, 2) actions` (see
-`crowdnav.policies.base.RobotPolicy`); training collects experience with it and evaluation
-measures with it.
+`crowdnav.policies.base.RobotPolicy`); one with an `attach(simulator)` method (a planner that
+looks ahead with the true simulator step) is attached to the simulator of its batch. Training
+collects experience with it and evaluation measures with it.
 """
 
 from __future__ import annotations
@@ -27,6 +28,8 @@ class Actor(Protocol):
 def run_batch(sim: CrowdSimulator, policy: Actor, seeds: Sequence[int], max_steps: int) -> list[EpisodeRecord]:
     """Play len(seeds) == sim.num_envs episodes to their end (or max_steps) and record them."""
     sim.reset(list(seeds))
+    if hasattr(policy, "attach"):
+        policy.attach(sim)
     s = sim.state
     running = np.ones(sim.num_envs, dtype=bool)
     end_step = np.full(sim.num_envs, max_steps)

@@ -6,7 +6,7 @@ import numpy as np
 
 from crowdnav.envs.robot_frame import to_robot_frame
 
-ROBOT_DIM = 6  # distance to goal, v_pref, vx, vy, radius, heading relative to the goal direction
+ROBOT_DIM = 6  # distance to goal, v_pref, vx, vy, radius, heading (always 0: holonomic robots)
 HUMAN_DIM = 7  # px, py, vx, vy, radius, distance to robot, radius + robot radius
 MAP_CELLS, MAP_CELL_SIZE, MAP_CHANNELS = 4, 1.0, 3  # LM-SARL's local map around each human
 
@@ -59,6 +59,9 @@ def joint_features(robot: np.ndarray, humans: np.ndarray, mask: np.ndarray,
         padded humans are zeros.
     """
     self_state, human_states = to_robot_frame(robot, humans)
+    # The planner moves holonomic robots only, whose heading the lookahead does not predict:
+    # CrowdNav feeds theta = 0 for them, and so do we.
+    self_state[:, 5] = 0.0
     if with_local_map:
         human_states = np.concatenate([human_states, local_maps(humans, mask)], axis=-1)
     return self_state, np.where(mask[..., None], human_states, 0.0)

@@ -1,10 +1,10 @@
 """One-step lookahead over the action lattice with a learned value network (CrowdNav's planner).
 
 For every env and every candidate action at once: propagate the robot by the action and the
-humans at constant velocity, score reward(s, a) + gamma^(dt * v_pref) * V(s'), and take the best
-(or, with probability epsilon, a random action). The reward is the environment's own
-`CrowdNavReward` on the same along-step gap rule, so it is exact; only the humans' next positions
-are predicted.
+humans by a transition model (the simulator's true step, as CrowdNav's query_env, or constant
+velocity), score reward(s, a) + gamma^(dt * v_pref) * V(s'), and take the best (or, with
+probability epsilon, a random action). The reward is the environment's own `CrowdNavReward` on the
+same along-step gap rule with the humans' pre-step velocities, so it is exact either way.
 """
 
 from __future__ import annotations
@@ -18,9 +18,11 @@ from torch import nn
 from crowdnav.envs.actions import holonomic_lattice
 from crowdnav.policies.base import robot_fields
 from crowdnav.policies.features import joint_features
+from crowdnav.policies.transition import TransitionModel, TransitionName, make_transition
 from crowdnav.sim.collision import step_gaps
 from crowdnav.sim.outcome import COLLISION, RUNNING, SUCCESS
 from crowdnav.sim.reward import CrowdNavReward
+from crowdnav.sim.simulator import CrowdSimulator
 
 
 class Lookahead(NamedTuple):
@@ -47,11 +49,15 @@ class ValuePlanner:
         v_pref: the robot's preferred speed (m/s), which scales the lattice.
         epsilon: probability of a uniformly random action (training exploration).
         rng: generator for exploration.
+        transition: how the humans' next state is predicted (see `crowdnav.policies.transition`);
+            "simulator" needs `attach(simulator)` before acting.
     """
 
     def __init__(self, network: nn.Module, time_step: float, gamma: float, reward_fn: CrowdNavReward,
-                 v_pref: float = 1.0, epsilon: float = 0.0, rng: np.random.Generator | None = None) -> None:
+                 v_pref: float = 1.0, epsilon: float = 0.0, rng: np.random.Generator | None = None,
+                 transition: TransitionName = "constant_velocity") -> None:
         self.network = network
+        self.transition: TransitionModel = make_transition(transition)
         self.time_step = time_step
         self.gamma = gamma
         self.reward_fn = reward_fn
@@ -59,8 +65,18 @@ class ValuePlanner:
         self.epsilon = epsilon
         self.rng = rng or np.random.default_rng(0)
 
-    def lookahead(self, obs: dict[str, np.ndarray], with_attention: bool = False) -> Lookahead:
-        """Scores of every action in every env; `with_attention` also weighs the current humans."""
+    def attach(self, simulator: CrowdSimulator) -> None:
+        """Act in `simulator` (needed by the simulator transition, harmless otherwise)."""
+        if hasattr(self.transition, "attach"):
+            self.transition.attach(simulator)
+
+    def lookahead(self, obs: dict[str, np.ndarray], with_attention: bool = False,
+                  next_humans: np.ndarray | None = None) -> Lookahead:
+        """Scores of every action in every env; `with_attention` also weighs the current humans.
+
+        `next_humans` (E, N, 5), when given, replaces the transition model's prediction (e.g. the
+        next frame of a recorded episode).
+        """
         robot = robot_fields(obs)
         humans, mask = obs["humans"], obs["human_mask"].astype(bool)
         e, n = mask.shape
@@ -84,8 +100,9 @@ class ValuePlanner:
         next_robot = np.repeat(obs["robot"], a, axis=0).copy()
         next_robot[:, 0:2] = end.reshape(-1, 2)
         next_robot[:, 2:4] = velocity.reshape(-1, 2)
-        next_humans = np.repeat(humans, a, axis=0).copy()
-        next_humans[..., 0:2] += next_humans[..., 2:4] * dt
+        if next_humans is None:
+            next_humans = self.transition.next_humans(obs, dt)
+        next_humans = np.repeat(next_humans, a, axis=0)
         attention = None
         with torch.inference_mode():
             values = evaluate_states(self.network, next_robot, next_humans, np.repeat(mask, a, axis=0))["value"]

@@ -26,6 +26,9 @@ class TrainConfig(BaseModel):
     il_epochs: int = Field(50, ge=0)
     il_learning_rate: PositiveFloat = 0.01
     il_safety_space: float = Field(0.15, ge=0.0)  # the ORCA demonstrator's extra radius, metres
+    # How the planner predicts the humans: CrowdNav's query_env (the simulator's true step) or
+    # constant velocity; the model keeps it, and evaluation uses the same by default.
+    lookahead: Literal["simulator", "constant_velocity"] = "simulator"
     rl_episodes: int = Field(10000, ge=0)
     rl_learning_rate: PositiveFloat = 0.001
     batch_size: PositiveInt = 100

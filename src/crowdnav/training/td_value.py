@@ -85,9 +85,10 @@ def sgd_step(network: nn.Module, optimizer: torch.optim.Optimizer, batch: tuple[
     return float(loss.item())
 
 
-def validate(network: nn.Module, config: SimConfig, episodes: int) -> dict[str, float]:
+def validate(network: nn.Module, config: SimConfig, episodes: int, lookahead: str) -> dict[str, float]:
     """Greedy lookahead on the first `episodes` validation cases."""
-    planner = ValuePlanner(network, config.time_step, config.gamma, make_reward(config), config.robot.v_pref)
+    planner = ValuePlanner(network, config.time_step, config.gamma, make_reward(config), config.robot.v_pref,
+                           transition=lookahead)
     seeds = [case_seed(config.splits, "val", k) for k in range(episodes)]
     records = run_episodes(config, lambda: planner, seeds, batch_size=episodes, progress=False)
     metrics = [episode_metrics(r, config.gamma, config.reward.discomfort_dist) for r in records]
@@ -179,7 +180,7 @@ def imitation_phase(run: Run, out: Path, progress: bool) -> None:
     for group in run.optimizer.param_groups:
         group["lr"] = c.rl_learning_rate
     run.seconds += time.perf_counter() - start
-    row = {"phase": "il", "episodes": 0, "loss": loss, **validate(run.network, run.val_sim, c.val_episodes)}
+    row = {"phase": "il", "episodes": 0, "loss": loss, **validate(run.network, run.val_sim, c.val_episodes, c.lookahead)}
     keep_best(run, out, row)
     append_log(out, row | {"seconds": round(run.seconds, 1)})
 
@@ -201,7 +202,8 @@ def crossed(before: int, after: int, every: int) -> bool:
 def rl_phase(run: Run, out: Path, progress: bool, stop_after: int | None) -> None:
     c, sim = run.config, run.train_sim
     simulator = CrowdSimulator(sim, c.envs)
-    planner = ValuePlanner(run.network, sim.time_step, sim.gamma, make_reward(sim), sim.robot.v_pref, rng=run.rng)
+    planner = ValuePlanner(run.network, sim.time_step, sim.gamma, make_reward(sim), sim.robot.v_pref, rng=run.rng,
+                           transition=c.lookahead)
     bar = tqdm(total=c.rl_episodes, initial=run.episodes, desc="RL episodes", disable=not progress)
     losses: list[float] = []
     while run.episodes < c.rl_episodes:
@@ -214,11 +216,12 @@ def rl_phase(run: Run, out: Path, progress: bool, stop_after: int | None) -> Non
         records = run_batch(simulator, planner, seeds, max_steps(sim))[:count]
         run.network.train()
         for record in records:
-            if record.steps:
+            if record.outcome in (Outcome.SUCCESS, Outcome.COLLISION):  # CrowdNav drops timeouts here too
                 targets = td_targets(record.reward, next_state_values(run.target, record), run.step_discount)
                 run.memory.push(*record_features(run.network, record), targets.astype(np.float32))
-        losses += [sgd_step(run.network, run.optimizer, run.memory.sample(run.rng, c.batch_size))
-                   for _ in range(c.batches_per_episode * count)]
+        if run.memory.size:
+            losses += [sgd_step(run.network, run.optimizer, run.memory.sample(run.rng, c.batch_size))
+                       for _ in range(c.batches_per_episode * count)]
         before, run.episodes = run.episodes, run.episodes + count
         run.seconds += time.perf_counter() - start
         bar.update(count)
@@ -226,7 +229,7 @@ def rl_phase(run: Run, out: Path, progress: bool, stop_after: int | None) -> Non
             run.target.load_state_dict(run.network.state_dict())
         if crossed(before, run.episodes, c.val_every_episodes) or run.episodes >= c.rl_episodes:
             row = {"phase": "rl", "episodes": run.episodes, "loss": float(np.mean(losses)) if losses else math.nan,
-                   "epsilon": planner.epsilon, **validate(run.network, run.val_sim, c.val_episodes)}
+                   "epsilon": planner.epsilon, **validate(run.network, run.val_sim, c.val_episodes, c.lookahead)}
             losses = []
             keep_best(run, out, row)
             append_log(out, row | {"seconds": round(run.seconds, 1)})
