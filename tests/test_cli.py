@@ -167,6 +167,18 @@ def test_train_cli_writes_a_run_and_refuses_to_overwrite_it(tmp_path, capsys):
     assert "rl_episodes" in capsys.readouterr().err
 
 
+def test_train_logs_to_tensorboard_when_asked(tmp_path):
+    pytest.importorskip("tensorboard")
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    out = tmp_path / "run"
+    assert main(["train", "--policy", "cadrl", "--preset", "smoke", "--out", str(out), "--tensorboard", "-q"]) == 0
+    events = EventAccumulator(str(out / "tensorboard"))
+    events.Reload()
+    rows = (out / "metrics.csv").read_text().splitlines()[1:]
+    assert len(events.Scalars("rl/val_success")) == sum(row.startswith("rl,") for row in rows)
+
+
 def test_render_annotates_with_the_planners_attention_and_action_values(tmp_path):
     assert main(["evaluate", "--policy", "sarl", "--episodes", "1", "--out", str(tmp_path), "-q"]) == 0
     assert main(["render", str(tmp_path), "--episode", "100", "--policy", "sarl", "--format", "gif",
@@ -186,5 +198,5 @@ def test_planner_annotations_cover_every_step():
     notes = annotate(record, planner)
     assert notes.action_scores.shape == (record.steps, 81)
     np.testing.assert_allclose(notes.attention.sum(axis=1), 1.0, rtol=1e-5)
-    # The recorded first action is the one the planner scored best.
-    np.testing.assert_allclose(notes.actions[notes.action_scores[0].argmax()], record.robot_velocity[1])
+    # Every recorded action is the one the planner scored best.
+    np.testing.assert_allclose(notes.actions[notes.action_scores.argmax(axis=1)], record.robot_velocity[1:])

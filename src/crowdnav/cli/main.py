@@ -87,7 +87,7 @@ def cmd_train(args: argparse.Namespace) -> int:
     try:
         overrides = dict(parse_override(text) for text in args.set)
         config = load_train_config(args.preset, args.policy, overrides)
-        model = train(config, args.out, resume=args.resume, progress=not args.quiet)
+        model = train(config, args.out, resume=args.resume, progress=not args.quiet, tensorboard=args.tensorboard)
     except ValueError as err:
         return _fail(str(err))
     print(f"wrote {model} (best on validation), {Path(args.out) / 'metrics.csv'} and the checkpoint")
@@ -206,6 +206,8 @@ def build_parser() -> argparse.ArgumentParser:
                     help="override a training field, e.g. --set rl_episodes=2000 or --set env_preset=square_crossing")
     tr.add_argument("--out", required=True, help="run directory (model.pt, checkpoint.pt, metrics.csv)")
     tr.add_argument("--resume", action="store_true", help="continue the run in --out from its checkpoint")
+    tr.add_argument("--tensorboard", action="store_true",
+                    help="also log to --out/tensorboard (needs: pip install 'crowdnav[tensorboard]')")
     tr.add_argument("-q", "--quiet", action="store_true", help="no progress bars")
     tr.set_defaults(func=cmd_train)
 

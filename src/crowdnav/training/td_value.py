@@ -9,7 +9,6 @@ keeps the best network, and checkpoints from which an interrupted run resumes ex
 from __future__ import annotations
 
 import copy
-import csv
 import logging
 import math
 import time
@@ -39,12 +38,11 @@ from crowdnav.sim.splits import case_seed, random_train_seed
 from crowdnav.policies.model_files import MODEL_FILE, save_atomic, save_model
 from crowdnav.training.config import TrainConfig
 from crowdnav.training.replay import ReplayMemory
+from crowdnav.training.run_log import RunLog
 from crowdnav.training.targets import discounted_returns, td_targets
 
 log = logging.getLogger(__name__)
 CHECKPOINT_FILE = "checkpoint.pt"  # everything needed to resume
-LOG_FIELDS = ["phase", "episodes", "loss", "epsilon", "val_success", "val_collision", "val_return",
-              "val_time_to_goal", "seconds"]
 
 
 def sim_configs(config: TrainConfig) -> tuple[SimConfig, SimConfig]:
@@ -149,17 +147,7 @@ def write_run_files(out: Path, run: Run) -> None:
     (out / "train_config.yaml").write_text(yaml.safe_dump(info, sort_keys=False))
 
 
-def append_log(out: Path, row: dict[str, Any]) -> None:
-    path = out / "metrics.csv"
-    new = not path.exists()
-    with path.open("a", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=LOG_FIELDS)
-        if new:
-            writer.writeheader()
-        writer.writerow({k: row.get(k, "") for k in LOG_FIELDS})
-
-
-def imitation_phase(run: Run, out: Path, progress: bool) -> None:
+def imitation_phase(run: Run, out: Path, run_log: RunLog, progress: bool) -> None:
     start = time.perf_counter()
     c, sim = run.config, run.train_sim
     demonstrator = make_policy("orca", sim, c.il_safety_space)
@@ -182,7 +170,7 @@ def imitation_phase(run: Run, out: Path, progress: bool) -> None:
     run.seconds += time.perf_counter() - start
     row = {"phase": "il", "episodes": 0, "loss": loss, **validate(run.network, run.val_sim, c.val_episodes, c.lookahead)}
     keep_best(run, out, row)
-    append_log(out, row | {"seconds": round(run.seconds, 1)})
+    run_log.append(row | {"seconds": round(run.seconds, 1)})
 
 
 def keep_best(run: Run, out: Path, row: dict[str, Any]) -> None:
@@ -199,7 +187,7 @@ def crossed(before: int, after: int, every: int) -> bool:
     return after // every > before // every
 
 
-def rl_phase(run: Run, out: Path, progress: bool, stop_after: int | None) -> None:
+def rl_phase(run: Run, out: Path, run_log: RunLog, progress: bool, stop_after: int | None) -> None:
     c, sim = run.config, run.train_sim
     simulator = CrowdSimulator(sim, c.envs)
     planner = ValuePlanner(run.network, sim.time_step, sim.gamma, make_reward(sim), sim.robot.v_pref, rng=run.rng,
@@ -232,7 +220,7 @@ def rl_phase(run: Run, out: Path, progress: bool, stop_after: int | None) -> Non
                    "epsilon": planner.epsilon, **validate(run.network, run.val_sim, c.val_episodes, c.lookahead)}
             losses = []
             keep_best(run, out, row)
-            append_log(out, row | {"seconds": round(run.seconds, 1)})
+            run_log.append(row | {"seconds": round(run.seconds, 1)})
             bar.set_postfix(val_success=row["val_success"])
         if crossed(before, run.episodes, c.checkpoint_every_episodes) or run.episodes >= c.rl_episodes:
             save_atomic(run.state_dict(), out / CHECKPOINT_FILE)
@@ -242,13 +230,14 @@ def rl_phase(run: Run, out: Path, progress: bool, stop_after: int | None) -> Non
 
 
 def train(config: TrainConfig, out_dir: str | Path, resume: bool = False, progress: bool = True,
-          stop_after: int | None = None) -> Path:
+          stop_after: int | None = None, tensorboard: bool = False) -> Path:
     """Train a value network into `out_dir` (model.pt, checkpoint.pt, metrics.csv, train_config.yaml).
 
     Args:
         resume: continue from `out_dir/checkpoint.pt` (the same config is required).
         stop_after: stop (after checkpointing) once this many RL episodes are done, as an
             interruption would; a later `resume=True` call continues the same run.
+        tensorboard: also log the validation rows to `out_dir/tensorboard`.
 
     Returns:
         The path of the best model.
@@ -262,9 +251,13 @@ def train(config: TrainConfig, out_dir: str | Path, resume: bool = False, progre
         log.info("resumed %s at %d RL episodes", out, run.episodes)
     elif checkpoint.exists() or (out / "metrics.csv").exists():
         raise ValueError(f"{out} already holds a training run: pass --resume to continue it or pick a new --out")
+    run_log = RunLog(out, tensorboard)
     write_run_files(out, run)
-    if run.phase == "il":
-        imitation_phase(run, out, progress)
-        save_atomic(run.state_dict(), checkpoint)
-    rl_phase(run, out, progress, stop_after)
+    try:
+        if run.phase == "il":
+            imitation_phase(run, out, run_log, progress)
+            save_atomic(run.state_dict(), checkpoint)
+        rl_phase(run, out, run_log, progress, stop_after)
+    finally:
+        run_log.close()
     return out / MODEL_FILE

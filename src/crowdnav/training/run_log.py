@@ -1,0 +1,46 @@
+"""A training run's log: metrics.csv always, TensorBoard event files when asked."""
+
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+from typing import Any
+
+LOG_FIELDS = ["phase", "episodes", "loss", "epsilon", "val_success", "val_collision", "val_return",
+              "val_time_to_goal", "seconds"]
+TENSORBOARD_DIR = "tensorboard"
+
+
+class RunLog:
+    """Appends one row per validation to `out/metrics.csv` (and to TensorBoard under
+    `out/tensorboard` with `tensorboard=True`, which needs the `tensorboard` package)."""
+
+    def __init__(self, out: Path, tensorboard: bool = False) -> None:
+        self.path = out / "metrics.csv"
+        self.writer = None
+        if tensorboard:
+            try:
+                from torch.utils.tensorboard import SummaryWriter
+            except ImportError:
+                raise ValueError("TensorBoard logging needs the tensorboard package: "
+                                 "pip install 'crowdnav[tensorboard]'") from None
+            self.writer = SummaryWriter(str(out / TENSORBOARD_DIR))
+
+    def append(self, row: dict[str, Any]) -> None:
+        new = not self.path.exists()
+        with self.path.open("a", newline="") as f:
+            writer = csv.DictWriter(f, fieldnames=LOG_FIELDS)
+            if new:
+                writer.writeheader()
+            writer.writerow({k: row.get(k, "") for k in LOG_FIELDS})
+        if self.writer is not None:
+            for key in LOG_FIELDS[2:]:
+                value = row.get(key)
+                if isinstance(value, (int, float)) and not math.isnan(value):
+                    self.writer.add_scalar(f"{row['phase']}/{key}", value, row["episodes"])
+            self.writer.flush()
+
+    def close(self) -> None:
+        if self.writer is not None:
+            self.writer.close()
