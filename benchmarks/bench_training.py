@@ -21,7 +21,7 @@ from crowdnav.policies.value_planner import ValuePlanner
 from crowdnav.presets import load_preset
 from crowdnav.sim.simulator import CrowdSimulator, make_reward
 from crowdnav.training.config import load_train_config
-from crowdnav.training.replay import ReplayMemory
+from crowdnav.training.replay import Batch, ReplayMemory
 from crowdnav.training.td_value import sgd_step, train
 
 PAPER_SGD_STEPS = 10_000 * 100 + 50 * 1_000  # RL batches + imitation epochs over ~100k samples
@@ -47,9 +47,9 @@ def main() -> None:
         decision = best_time(lambda: planner.act(obs))
         human_dim = 55 if network.with_local_map else 7
         memory = ReplayMemory(10_000, 5, 6, human_dim)
-        memory.push(rng.normal(size=(10_000, 6)).astype(np.float32),
-                    rng.normal(size=(10_000, 5, human_dim)).astype(np.float32), np.ones((10_000, 5), bool),
-                    rng.normal(size=10_000).astype(np.float32))
+        memory.push(Batch(rng.normal(size=(10_000, 6)).astype(np.float32),
+                          rng.normal(size=(10_000, 5, human_dim)).astype(np.float32), np.ones((10_000, 5), bool),
+                          rng.normal(size=10_000).astype(np.float32)))
         optimizer = torch.optim.SGD(network.train().parameters(), lr=1e-3, momentum=0.9)
         step = best_time(lambda: sgd_step(network, optimizer, memory.sample(rng, 100)))
         rows.append([name, f"{decision * 1e3:.2f}", f"{step * 1e3:.2f}", f"{PAPER_SGD_STEPS * step / 60:.0f}"])

@@ -146,9 +146,14 @@ def test_shipped_sarl_evaluates_without_training(tmp_path):
     assert summary["episodes"] == 10 and summary["success_rate"] > 0.5
 
 
-def test_learned_policy_without_a_model_or_with_a_bad_one_is_a_clear_error(tmp_path, capsys):
+def test_learned_policy_without_a_model_or_with_a_bad_one_is_a_clear_error(tmp_path, capsys, monkeypatch):
+    import crowdnav.policies
+
+    # As in an install that ships no LM-SARL model.
+    monkeypatch.setattr(crowdnav.policies, "pretrained_path", lambda name: tmp_path / f"{name}.pt")
     assert main(["evaluate", "--policy", "lm_sarl", "--episodes", "2"]) == 2
     assert "crowdnav train --policy lm_sarl" in capsys.readouterr().err
+    monkeypatch.undo()
     junk = tmp_path / "junk.pt"
     junk.write_bytes(b"not a model")
     assert main(["evaluate", "--policy", "sarl", "--model", str(junk), "--episodes", "2"]) == 2

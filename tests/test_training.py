@@ -48,3 +48,21 @@ def test_a_run_directory_is_never_overwritten(tmp_path):
     with pytest.raises(ValueError, match="--resume"):
         train(config, tmp_path, progress=False)
     assert (tmp_path / CHECKPOINT_FILE).read_bytes() == saved
+
+
+def test_fresh_targets_equal_crowdnavs_stored_ones_under_the_same_target_network():
+    from crowdnav.envs.rollout import run_episodes
+    from crowdnav.policies import make_policy
+    from crowdnav.training.td_value import episode_samples
+
+    stored, fresh = (Run(load_train_config("smoke", "sarl", {"fresh_targets": f})) for f in (False, True))
+    fresh.target.load_state_dict(stored.target.state_dict())
+    record = run_episodes(stored.train_sim, lambda: make_policy("orca", stored.train_sim), [1000], progress=False)[0]
+    at_push = episode_samples(stored, record, imitation=False)
+    drawn = episode_samples(fresh, record, imitation=False)
+    with torch.no_grad():
+        next_value = fresh.target(torch.as_tensor(drawn.next_robot, dtype=torch.float32),
+                                  torch.as_tensor(drawn.next_humans, dtype=torch.float32), torch.from_numpy(drawn.next_mask))
+    recomputed = drawn.reward + drawn.discount * next_value["value"].numpy()
+    np.testing.assert_allclose(recomputed, at_push.reward, rtol=1e-5, atol=1e-6)
+    assert drawn.discount[-1] == 0 and record.steps > 5

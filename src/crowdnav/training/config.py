@@ -34,6 +34,10 @@ class TrainConfig(BaseModel):
     batch_size: PositiveInt = 100
     batches_per_episode: int = Field(100, ge=0)
     capacity: PositiveInt = 100_000
+    # False: CrowdNav's TD targets, computed once when an episode is stored, with the target
+    # network of that moment. True: recomputed with the current target network each time a sample
+    # is drawn (as DQN does), so old samples never train toward stale values.
+    fresh_targets: bool = False
     epsilon_start: float = Field(0.5, ge=0.0, le=1.0)
     epsilon_end: float = Field(0.1, ge=0.0, le=1.0)
     epsilon_decay_episodes: PositiveInt = 4000
@@ -49,6 +53,10 @@ TRAIN_PRESETS: dict[str, dict[str, Any]] = {
     # Fewer, larger-batch updates on the same number of episodes; see RESULTS.md for what it reaches.
     "fast": {"il_epochs": 10, "rl_episodes": 5000, "batches_per_episode": 10, "envs": 25,
              "val_every_episodes": 500, "epsilon_decay_episodes": 2000},
+    # The paper's 100 updates per episode on a fifth of its episodes, with TD targets recomputed
+    # at every draw (fresh_targets) so that learning needs fewer episodes; see RESULTS.md.
+    "fresh": {"il_epochs": 20, "rl_episodes": 2000, "fresh_targets": True, "epsilon_decay_episodes": 1000,
+              "val_every_episodes": 250},
     # Seconds-long run for tests and smoke checks.
     "smoke": {"il_episodes": 20, "il_epochs": 2, "rl_episodes": 20, "batches_per_episode": 2, "envs": 10,
               "val_every_episodes": 10, "val_episodes": 10, "target_update_episodes": 10,

@@ -37,7 +37,7 @@ from crowdnav.sim.simulator import CrowdSimulator, make_reward
 from crowdnav.sim.splits import case_seed, random_train_seed
 from crowdnav.policies.model_files import MODEL_FILE, save_atomic, save_model
 from crowdnav.training.config import TrainConfig
-from crowdnav.training.replay import ReplayMemory
+from crowdnav.training.replay import Batch, ReplayMemory
 from crowdnav.training.run_log import RunLog
 from crowdnav.training.targets import discounted_returns, td_targets
 
@@ -73,9 +73,43 @@ def next_state_values(target: nn.Module, record: EpisodeRecord) -> np.ndarray:
     return np.append(values["value"].numpy().astype(np.float64), 0.0)
 
 
-def sgd_step(network: nn.Module, optimizer: torch.optim.Optimizer, batch: tuple[np.ndarray, ...]) -> float:
-    robot, humans, mask, target = (torch.from_numpy(x) for x in batch)
-    value = network(robot, humans, mask)["value"]
+def episode_samples(run: Run, record: EpisodeRecord, imitation: bool) -> Batch:
+    """The T samples of one episode as the run's memory stores them.
+
+    Imitation: the discounted return of each state. RL with CrowdNav's targets: r_t + discount *
+    V_target(s_{t+1}) computed now; with fresh targets: r_t, s_{t+1} and the discount, so that the
+    target is recomputed whenever the sample is drawn.
+    """
+    robot, humans, mask = record_features(run.network, record)
+    t = record.steps
+    discount = np.full(t, run.step_discount)
+    discount[-1] = 0.0  # kept episodes end in success or collision
+    if imitation:
+        reward, discount = discounted_returns(record.reward, run.step_discount), np.zeros(t)
+    elif run.config.fresh_targets:
+        reward = record.reward
+    else:
+        reward, discount = td_targets(record.reward, next_state_values(run.target, record), run.step_discount), None
+    if not run.config.fresh_targets:
+        return Batch(robot, humans, mask, reward.astype(np.float32))
+
+    def shifted(x: np.ndarray) -> np.ndarray:  # s_{t+1}; the last row is unused (discount 0)
+        return np.concatenate([x[1:], x[-1:]])
+
+    return Batch(robot, humans, mask, reward.astype(np.float32), shifted(robot), shifted(humans), shifted(mask),
+                 discount.astype(np.float32))
+
+
+def sgd_step(network: nn.Module, optimizer: torch.optim.Optimizer, batch: Batch,
+             target_network: nn.Module | None = None) -> float:
+    """One regression step of V(s) on reward + discount * V_target(s') (just reward without next states)."""
+    target = torch.from_numpy(batch.reward)
+    if batch.discount is not None:
+        with torch.no_grad():
+            next_value = target_network(*(torch.from_numpy(x) for x in (batch.next_robot, batch.next_humans,
+                                                                         batch.next_mask)))["value"]
+        target = target + torch.from_numpy(batch.discount) * next_value
+    value = network(*(torch.from_numpy(x) for x in (batch.robot, batch.humans, batch.mask)))["value"]
     loss = nn.functional.mse_loss(value, target)
     optimizer.zero_grad()
     loss.backward()
@@ -112,7 +146,8 @@ class Run:
         probe = joint_features(np.zeros((1, 9)), np.zeros((1, 1, 5)), np.ones((1, 1), bool),
                                self.network.with_local_map)[1]
         max_humans = make_scenario(self.train_sim.scenario, self.train_sim.robot).max_humans
-        self.memory = ReplayMemory(config.capacity, max(max_humans, 1), ROBOT_DIM, probe.shape[-1])
+        self.memory = ReplayMemory(config.capacity, max(max_humans, 1), ROBOT_DIM, probe.shape[-1],
+                                   with_next_states=config.fresh_targets)
         self.optimizer = torch.optim.SGD(self.network.parameters(), lr=config.il_learning_rate, momentum=0.9)
         self.phase, self.episodes, self.best, self.seconds = "il", 0, -math.inf, 0.0
 
@@ -155,14 +190,13 @@ def imitation_phase(run: Run, out: Path, run_log: RunLog, progress: bool) -> Non
     records = run_episodes(sim, lambda: demonstrator, seeds, batch_size=100, max_steps=max_steps(sim), progress=progress)
     for record in records:
         if record.outcome in (Outcome.SUCCESS, Outcome.COLLISION):  # CrowdNav skips timeouts
-            run.memory.push(*record_features(run.network, record),
-                            discounted_returns(record.reward, run.step_discount).astype(np.float32))
+            run.memory.push(episode_samples(run, record, imitation=True))
     loss = math.nan
     if run.memory.size:
         batches = max(1, run.memory.size // c.batch_size)
         for _ in tqdm(range(c.il_epochs), desc="imitation epochs", disable=not progress):
-            loss = float(np.mean([sgd_step(run.network, run.optimizer, run.memory.sample(run.rng, c.batch_size))
-                                  for _ in range(batches)]))
+            loss = float(np.mean([sgd_step(run.network, run.optimizer, run.memory.sample(run.rng, c.batch_size),
+                                           run.target) for _ in range(batches)]))
     run.target.load_state_dict(run.network.state_dict())
     run.phase = "rl"
     for group in run.optimizer.param_groups:
@@ -205,10 +239,9 @@ def rl_phase(run: Run, out: Path, run_log: RunLog, progress: bool, stop_after: i
         run.network.train()
         for record in records:
             if record.outcome in (Outcome.SUCCESS, Outcome.COLLISION):  # CrowdNav drops timeouts here too
-                targets = td_targets(record.reward, next_state_values(run.target, record), run.step_discount)
-                run.memory.push(*record_features(run.network, record), targets.astype(np.float32))
+                run.memory.push(episode_samples(run, record, imitation=False))
         if run.memory.size:
-            losses += [sgd_step(run.network, run.optimizer, run.memory.sample(run.rng, c.batch_size))
+            losses += [sgd_step(run.network, run.optimizer, run.memory.sample(run.rng, c.batch_size), run.target)
                        for _ in range(c.batches_per_episode * count)]
         before, run.episodes = run.episodes, run.episodes + count
         run.seconds += time.perf_counter() - start
