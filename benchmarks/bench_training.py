@@ -43,18 +43,28 @@ def main() -> None:
     rows = []
     for name in NETWORKS:
         network = make_network(name)
-        planner = ValuePlanner(network.eval(), config.time_step, config.gamma, make_reward(config))
-        decision = best_time(lambda: planner.act(obs))
+        decisions = []
+        for transition in ("simulator", "constant_velocity"):
+            planner = ValuePlanner(network.eval(), config.time_step, config.gamma, make_reward(config),
+                                   transition=transition)
+            planner.attach(sim)
+            decisions.append(best_time(lambda: planner.act(obs)))
         human_dim = 55 if network.with_local_map else 7
-        memory = ReplayMemory(10_000, 5, 6, human_dim)
-        memory.push(Batch(rng.normal(size=(10_000, 6)).astype(np.float32),
-                          rng.normal(size=(10_000, 5, human_dim)).astype(np.float32), np.ones((10_000, 5), bool),
-                          rng.normal(size=10_000).astype(np.float32)))
+        samples = Batch(rng.normal(size=(10_000, 6)).astype(np.float32),
+                        rng.normal(size=(10_000, 5, human_dim)).astype(np.float32), np.ones((10_000, 5), bool),
+                        rng.normal(size=10_000).astype(np.float32))
+        memory, fresh = ReplayMemory(10_000, 5, 6, human_dim), ReplayMemory(10_000, 5, 6, human_dim, True)
+        memory.push(samples)
+        fresh.push(Batch(*samples[:4], *samples[:3], np.full(10_000, 0.97, np.float32)))
         optimizer = torch.optim.SGD(network.train().parameters(), lr=1e-3, momentum=0.9)
+        target = make_network(name).eval()
         step = best_time(lambda: sgd_step(network, optimizer, memory.sample(rng, 100)))
-        rows.append([name, f"{decision * 1e3:.2f}", f"{step * 1e3:.2f}", f"{PAPER_SGD_STEPS * step / 60:.0f}"])
+        fresh_step = best_time(lambda: sgd_step(network, optimizer, fresh.sample(rng, 100), target))
+        rows.append([name, *(f"{d * 1e3:.2f}" for d in decisions), f"{step * 1e3:.2f}", f"{fresh_step * 1e3:.2f}",
+                     f"{PAPER_SGD_STEPS * step / 60:.0f}"])
     print_table("value networks (5 humans, batch 100)",
-                ["network", "decision ms (1 env, 81 actions)", "SGD step ms", "paper SGD floor (min)"], rows)
+                ["network", "decision ms, simulator lookahead", "decision ms, constant velocity", "SGD step ms",
+                 "SGD step ms, fresh targets", "paper SGD floor (min)"], rows)
     if args.train:
         with tempfile.TemporaryDirectory() as out:
             start = time.perf_counter()
