@@ -104,7 +104,7 @@ def sgd_step(network: nn.Module, optimizer: torch.optim.Optimizer, batch: Batch,
              target_network: nn.Module | None = None) -> float:
     """One regression step of V(s) on reward + discount * V_target(s') (just reward without next states)."""
     target = torch.from_numpy(batch.reward)
-    if batch.discount is not None:
+    if batch.discount is not None and batch.discount.any():  # imitation samples never bootstrap
         with torch.no_grad():
             next_value = target_network(*(torch.from_numpy(x) for x in (batch.next_robot, batch.next_humans,
                                                                          batch.next_mask)))["value"]
