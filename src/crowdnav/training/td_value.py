@@ -81,13 +81,11 @@ def episode_samples(run: Run, record: EpisodeRecord, imitation: bool) -> Batch:
     target is recomputed whenever the sample is drawn.
     """
     robot, humans, mask = record_features(run.network, record)
-    t = record.steps
-    discount = np.full(t, run.step_discount)
-    discount[-1] = 0.0  # kept episodes end in success or collision
     if imitation:
-        reward, discount = discounted_returns(record.reward, run.step_discount), np.zeros(t)
+        reward, discount = discounted_returns(record.reward, run.step_discount), np.zeros(record.steps)
     elif run.config.fresh_targets:
-        reward = record.reward
+        reward, discount = record.reward, np.full(record.steps, run.step_discount)
+        discount[-1] = 0.0  # kept episodes end in success or collision
     else:
         reward, discount = td_targets(record.reward, next_state_values(run.target, record), run.step_discount), None
     if not run.config.fresh_targets:
