@@ -50,6 +50,18 @@ def test_a_run_directory_is_never_overwritten(tmp_path):
     assert (tmp_path / CHECKPOINT_FILE).read_bytes() == saved
 
 
+def test_a_checkpoint_from_before_a_new_config_field_resumes_but_another_config_does_not(tmp_path):
+    config = load_train_config("smoke", "cadrl")
+    train(config, tmp_path, progress=False, stop_after=10)
+    state = torch.load(tmp_path / CHECKPOINT_FILE, weights_only=False)
+    del state["config"]["fresh_targets"]  # as written before that field existed (default False)
+    torch.save(state, tmp_path / CHECKPOINT_FILE)
+    with pytest.raises(ValueError, match="another training config"):
+        train(config.model_copy(update={"seed": 1}), tmp_path, resume=True, progress=False)
+    train(config, tmp_path, resume=True, progress=False)
+    assert torch.load(tmp_path / CHECKPOINT_FILE, weights_only=False)["episodes"] == config.rl_episodes
+
+
 def test_fresh_targets_equal_crowdnavs_stored_ones_under_the_same_target_network():
     from crowdnav.envs.rollout import run_episodes
     from crowdnav.policies import make_policy

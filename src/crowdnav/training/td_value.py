@@ -157,7 +157,8 @@ class Run:
                 "config": self.config.model_dump()}
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
-        if state["config"] != self.config.model_dump():
+        # Re-validating fills fields added since the checkpoint was written with their defaults.
+        if TrainConfig(**state["config"]).model_dump() != self.config.model_dump():
             raise ValueError("the checkpoint was written with another training config; start a new run "
                              "directory or pass the same options")
         self.network.load_state_dict(state["network"])
