@@ -27,18 +27,24 @@ def test_tiny_training_beats_untrained_networks(tmp_path):
     assert (tmp_path / "train_config.yaml").exists()
 
 
-def test_resume_continues_the_same_run(tmp_path):
-    config = load_train_config("smoke", "cadrl")
+def test_resume_continues_the_same_run_and_more_rl_episodes_extend_it(tmp_path):
+    config = load_train_config("smoke", "cadrl")  # 20 RL episodes
     whole = tmp_path / "whole"
     train(config, whole, progress=False)
     split = tmp_path / "split"
     train(config, split, progress=False, stop_after=10)  # as if interrupted after 10 RL episodes
     assert torch.load(split / CHECKPOINT_FILE, weights_only=False)["episodes"] == 10
     train(config, split, resume=True, progress=False)
+    extended = tmp_path / "extended"
+    train(config.model_copy(update={"rl_episodes": 10}), extended, progress=False)  # a finished shorter run
+    with pytest.raises(ValueError, match="past rl_episodes=5"):
+        train(config.model_copy(update={"rl_episodes": 5}), extended, resume=True, progress=False)
+    train(config, extended, resume=True, progress=False)
     a = torch.load(whole / CHECKPOINT_FILE, weights_only=False)["network"]
-    b = torch.load(split / CHECKPOINT_FILE, weights_only=False)["network"]
-    for key in a:
-        torch.testing.assert_close(a[key], b[key], rtol=0, atol=0)
+    for run in (split, extended):
+        b = torch.load(run / CHECKPOINT_FILE, weights_only=False)["network"]
+        for key in a:
+            torch.testing.assert_close(a[key], b[key], rtol=0, atol=0)
 
 
 def test_a_run_directory_is_never_overwritten(tmp_path):

@@ -205,7 +205,7 @@ def build_parser() -> argparse.ArgumentParser:
     tr.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                     help="override a training field, e.g. --set rl_episodes=2000 or --set env_preset=square_crossing")
     tr.add_argument("--out", required=True, help="run directory (model.pt, checkpoint.pt, metrics.csv)")
-    tr.add_argument("--resume", action="store_true", help="continue the run in --out from its checkpoint")
+    tr.add_argument("--resume", action="store_true", help="continue the run in --out from its checkpoint (a larger --set rl_episodes=N trains it longer)")
     tr.add_argument("--tensorboard", action="store_true",
                     help="also log to --out/tensorboard (needs: pip install 'crowdnav[tensorboard]')")
     tr.add_argument("-q", "--quiet", action="store_true", help="no progress bars")

@@ -157,10 +157,15 @@ class Run:
                 "config": self.config.model_dump()}
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
-        # Re-validating fills fields added since the checkpoint was written with their defaults.
-        if TrainConfig(**state["config"]).model_dump() != self.config.model_dump():
+        # Re-validating fills fields added since the checkpoint was written with their defaults. A
+        # larger rl_episodes extends the run: the episodes already played are the same either way.
+        saved = TrainConfig(**state["config"]).model_copy(update={"rl_episodes": self.config.rl_episodes})
+        if saved != self.config:
             raise ValueError("the checkpoint was written with another training config; start a new run "
-                             "directory or pass the same options")
+                             "directory or pass the same options (only rl_episodes may grow)")
+        if state["episodes"] > self.config.rl_episodes:
+            raise ValueError(f"the checkpoint is past rl_episodes={self.config.rl_episodes} "
+                             f"({state['episodes']} episodes done)")
         self.network.load_state_dict(state["network"])
         self.target.load_state_dict(state["target"])
         self.optimizer.load_state_dict(state["optimizer"])
@@ -266,7 +271,8 @@ def train(config: TrainConfig, out_dir: str | Path, resume: bool = False, progre
     """Train a value network into `out_dir` (model.pt, checkpoint.pt, metrics.csv, train_config.yaml).
 
     Args:
-        resume: continue from `out_dir/checkpoint.pt` (the same config is required).
+        resume: continue from `out_dir/checkpoint.pt` (the same config is required, except that
+            a larger rl_episodes extends a run).
         stop_after: stop (after checkpointing) once this many RL episodes are done, as an
             interruption would; a later `resume=True` call continues the same run.
         tensorboard: also log the validation rows to `out_dir/tensorboard`.
