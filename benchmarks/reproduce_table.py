@@ -2,7 +2,7 @@
 
 Settings: invisible robot with 5 humans (the paper's), visible robot, and square crossing.
 Learned policies use the models shipped in the package (or --model-dir DIR/<policy>).
-Run: python benchmarks/reproduce_table.py
+Run: python benchmarks/reproduce_table.py [--policies sarl lm_sarl]
 """
 
 from __future__ import annotations
@@ -38,11 +38,13 @@ def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--model-dir", default=None, help="directory with one training run per policy")
     parser.add_argument("--episodes", type=int, default=500)
+    parser.add_argument("--policies", nargs="+", default=["orca", *LEARNED_POLICIES],
+                        choices=["orca", *LEARNED_POLICIES], help="rows to measure (default: all)")
     args = parser.parse_args()
     print(f"machine: {machine()}")
     print("\n| policy | setting | success | collision | time to goal (s) | discounted return | published (success / collision / time / reward) |")
     print("|---|---|---|---|---|---|---|")
-    for policy in ("orca", *LEARNED_POLICIES):
+    for policy in args.policies:
         for setting, overrides in SETTINGS.items():
             config = load_preset("crowdnav", overrides)
             model = Path(args.model_dir) / policy if args.model_dir and policy in LEARNED_POLICIES else None

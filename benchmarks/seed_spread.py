@@ -38,12 +38,13 @@ def test_results(policy: str, run: Path, episodes: int) -> dict[str, float]:
     return {key: summary[key].value for key in METRICS}
 
 
-def interval(values: list[float]) -> str:
+def interval(values: list[float], rate: bool) -> str:
     mean = float(np.mean(values))
     if not 2 <= len(values) <= 10:
         return f"{mean:.3f}"
     half = T_975[len(values) - 1] * np.std(values, ddof=1) / np.sqrt(len(values))
-    return f"{mean:.3f} [{mean - half:.3f}, {mean + half:.3f}]"
+    low, high = (max(0.0, mean - half), min(1.0, mean + half)) if rate else (mean - half, mean + half)
+    return f"{mean:.3f} [{low:.3f}, {high:.3f}]"
 
 
 def main() -> None:
@@ -73,7 +74,7 @@ def main() -> None:
         took = f"{durations[run]:.0f}" if run in durations else ""
         print(f"| {run} | {took} | " + " | ".join(f"{r[k]:.3f}" for k in METRICS) + " |")
     print(f"| mean over {len(runs)} seeds, 95% CI | | "
-          + " | ".join(interval([r[k] for r in rows.values()]) for k in METRICS) + " |")
+          + " | ".join(interval([r[k] for r in rows.values()], k.endswith("_rate")) for k in METRICS) + " |")
 
 
 if __name__ == "__main__":
