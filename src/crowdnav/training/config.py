@@ -53,9 +53,9 @@ TRAIN_PRESETS: dict[str, dict[str, Any]] = {
     # Fewer, larger-batch updates on the same number of episodes; see RESULTS.md for what it reaches.
     "fast": {"il_epochs": 10, "rl_episodes": 5000, "batches_per_episode": 10, "envs": 25,
              "val_every_episodes": 500, "epsilon_decay_episodes": 2000},
-    # The paper's 100 updates per episode on a tenth of its episodes, with TD targets recomputed
+    # The paper's 100 updates per episode on a fifth of its episodes, with TD targets recomputed
     # at every draw (fresh_targets) so that learning needs fewer episodes; see RESULTS.md.
-    "fresh": {"il_epochs": 20, "rl_episodes": 1000, "fresh_targets": True, "epsilon_decay_episodes": 1000,
+    "fresh": {"il_epochs": 20, "rl_episodes": 2000, "fresh_targets": True, "epsilon_decay_episodes": 1000,
               "val_every_episodes": 250},
     # Seconds-long run for tests and smoke checks.
     "smoke": {"il_episodes": 20, "il_epochs": 2, "rl_episodes": 20, "batches_per_episode": 2, "envs": 10,
