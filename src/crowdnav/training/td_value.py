@@ -157,12 +157,13 @@ class Run:
                 "config": self.config.model_dump()}
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
-        # Re-validating fills fields added since the checkpoint was written with their defaults. A
-        # larger rl_episodes extends the run: the episodes already played are the same either way.
+        # Re-validating fills fields added since the checkpoint was written with their defaults.
+        # rl_episodes may differ: a longer run plays the same first episodes (exactly so when the
+        # shorter length is a multiple of envs, since a last partial rollout drops episodes).
         saved = TrainConfig(**state["config"]).model_copy(update={"rl_episodes": self.config.rl_episodes})
         if saved != self.config:
             raise ValueError("the checkpoint was written with another training config; start a new run "
-                             "directory or pass the same options (only rl_episodes may grow)")
+                             "directory or pass the same options (only rl_episodes may differ)")
         if state["episodes"] > self.config.rl_episodes:
             raise ValueError(f"the checkpoint is past rl_episodes={self.config.rl_episodes} "
                              f"({state['episodes']} episodes done)")
@@ -272,7 +273,7 @@ def train(config: TrainConfig, out_dir: str | Path, resume: bool = False, progre
 
     Args:
         resume: continue from `out_dir/checkpoint.pt` (the same config is required, except that
-            a larger rl_episodes extends a run).
+            rl_episodes may change, e.g. to train a finished run longer).
         stop_after: stop (after checkpointing) once this many RL episodes are done, as an
             interruption would; a later `resume=True` call continues the same run.
         tensorboard: also log the validation rows to `out_dir/tensorboard`.
