@@ -15,7 +15,10 @@ def local_maps(humans: np.ndarray, mask: np.ndarray) -> np.ndarray:
     """LM-SARL's 4 x 4 maps (1 m cells) around each human, in that human's heading frame.
 
     Channel 0 marks cells holding another human, channels 1-2 hold those humans' mean velocity
-    (rotated into the same frame), as CrowdNav's build_occupancy_maps with om_channel_size 3.
+    (rotated into the same frame), as CrowdNav's build_occupancy_maps with om_channel_size 3
+    describes. Its code writes cell k's three channels at slots 2k, 2k+1, 2k+2 (stride 2, not 3),
+    so each cell's vy is averaged with the next cell's occupancy and slots 33-47 stay 0; we keep
+    the channels apart.
 
     Args:
         humans: (B, N, >=4) world-frame [px, py, vx, vy, ...]; mask: (B, N) real humans.
