@@ -49,7 +49,7 @@ def main() -> None:
                                    transition=transition)
             planner.attach(sim)
             decisions.append(best_time(lambda: planner.act(obs)))
-        human_dim = 55 if network.with_local_map else 7
+        human_dim = 7 if network.local_map is None else 55
         samples = Batch(rng.normal(size=(10_000, 6)).astype(np.float32),
                         rng.normal(size=(10_000, 5, human_dim)).astype(np.float32), np.ones((10_000, 5), bool),
                         rng.normal(size=10_000).astype(np.float32))

@@ -7,6 +7,7 @@ import pytest
 import torch
 
 from crowdnav.policies.model_files import load_model
+from crowdnav.presets import ConfigError
 from crowdnav.training.config import load_train_config
 from crowdnav.training.td_value import CHECKPOINT_FILE, Run, train, validate
 
@@ -84,3 +85,11 @@ def test_fresh_targets_equal_crowdnavs_stored_ones_under_the_same_target_network
     recomputed = drawn.reward + drawn.discount * next_value["value"].numpy()
     np.testing.assert_allclose(recomputed, at_push.reward, rtol=1e-5, atol=1e-6)
     assert drawn.discount[-1] == 0 and record.steps > 5
+
+
+def test_the_local_map_layout_travels_with_the_model(tmp_path):
+    config = load_train_config("smoke", "lm_sarl", {"local_map_layout": "crowdnav", "rl_episodes": 0})
+    network, info = load_model(train(config, tmp_path, progress=False), "lm_sarl")
+    assert network.local_map == "crowdnav" and info["train_config"]["local_map_layout"] == "crowdnav"
+    with pytest.raises(ConfigError, match="lm_sarl only"):
+        load_train_config("smoke", "sarl", {"local_map_layout": "crowdnav"})

@@ -10,7 +10,7 @@ from crowdnav.policies.features import joint_features, local_maps
 from crowdnav.policies.networks import NETWORKS, make_network
 
 
-def batch(rng, b=4, n=5, with_local_map=False):
+def batch(rng, b=4, n=5):
     robot = np.concatenate([rng.uniform(-4, 4, (b, 2)), rng.uniform(-1, 1, (b, 2)), np.full((b, 1), 0.3),
                             rng.uniform(-4, 4, (b, 2)), np.ones((b, 1)), rng.uniform(-3, 3, (b, 1))], axis=1)
     humans = np.concatenate([rng.uniform(-4, 4, (b, n, 2)), rng.uniform(-1, 1, (b, n, 2)), np.full((b, n, 1), 0.3)], axis=2)
@@ -19,7 +19,7 @@ def batch(rng, b=4, n=5, with_local_map=False):
 
 
 def value(net, robot, humans, mask):
-    s, h = joint_features(robot, humans, mask, net.with_local_map)
+    s, h = joint_features(robot, humans, mask, net.local_map)
     with torch.no_grad():
         return net(torch.tensor(s, dtype=torch.float32), torch.tensor(h, dtype=torch.float32), torch.tensor(mask))
 
@@ -76,6 +76,42 @@ def test_local_map_marks_a_neighbour_ahead_in_the_walkers_frame():
     assert maps[0, 2, 2] == 1.0 and maps[0].sum() == 1.0
     # Its velocity (+x in the world) is -y' in walker 0's frame.
     np.testing.assert_allclose(maps[1:, 2, 2], [0.0, -1.0], atol=1e-12)
+
+
+def slot_map_by_loop(humans, stride):
+    """One human at a time, as CrowdNav's build_occupancy_maps (om_channel_size 3): each neighbour
+    in cell k appends 1, vx, vy to the lists of slots stride*k, +1, +2; a slot is its list's mean."""
+    maps = []
+    for i, (px, py, vx, vy) in enumerate(humans[:, :4]):
+        heading = np.arctan2(vy, vx)
+        slots = [[] for _ in range(48)]
+        for j, (qx, qy, wx, wy) in enumerate(humans[:, :4]):
+            if j == i:
+                continue
+            angle, dist = np.arctan2(qy - py, qx - px) - heading, np.hypot(qx - px, qy - py)
+            gx, gy = np.floor(np.cos(angle) * dist + 2), np.floor(np.sin(angle) * dist + 2)
+            if not (0 <= gx < 4 and 0 <= gy < 4):
+                continue
+            k = int(4 * gy + gx)
+            v_angle, speed = np.arctan2(wy, wx) - heading, np.hypot(wx, wy)
+            for offset, entry in enumerate((1.0, np.cos(v_angle) * speed, np.sin(v_angle) * speed)):
+                slots[stride * k + offset].append(entry)
+        maps.append([np.mean(slot) if slot else 0.0 for slot in slots])
+    return np.array(maps)
+
+
+def test_local_maps_match_a_per_human_loop_in_both_layouts():
+    # A dense crowd so that cells hold several humans and neighbouring cells are both occupied.
+    rng = np.random.default_rng(6)
+    humans = np.concatenate([rng.uniform(-1.5, 1.5, (1, 12, 2)), rng.uniform(-1, 1, (1, 12, 2)),
+                             np.full((1, 12, 1), 0.3)], axis=2)
+    mask = np.ones((1, 12), bool)
+    crowdnav = local_maps(humans, mask, "crowdnav")[0]
+    np.testing.assert_allclose(crowdnav, slot_map_by_loop(humans[0], stride=2), atol=1e-12)
+    assert (crowdnav[:, 33:] == 0).all()
+    # Stride 3 is the paper's map, cell-major; ours holds the same values channel-major.
+    channels = local_maps(humans, mask, "channels")[0].reshape(12, 3, 16).transpose(0, 2, 1).reshape(12, 48)
+    np.testing.assert_allclose(channels, slot_map_by_loop(humans[0], stride=3), atol=1e-12)
 
 
 def test_value_inputs_ignore_the_holonomic_heading():

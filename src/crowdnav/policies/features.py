@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Literal
+
 import numpy as np
 
 from crowdnav.envs.robot_frame import to_robot_frame
@@ -9,23 +11,28 @@ from crowdnav.envs.robot_frame import to_robot_frame
 ROBOT_DIM = 6  # distance to goal, v_pref, vx, vy, radius, heading (always 0: holonomic robots)
 HUMAN_DIM = 7  # px, py, vx, vy, radius, distance to robot, radius + robot radius
 MAP_CELLS, MAP_CELL_SIZE, MAP_CHANNELS = 4, 1.0, 3  # LM-SARL's local map around each human
+MapLayout = Literal["channels", "crowdnav"]
+MAP_LAYOUTS: tuple[MapLayout, ...] = ("channels", "crowdnav")
 
 
-def local_maps(humans: np.ndarray, mask: np.ndarray) -> np.ndarray:
+def local_maps(humans: np.ndarray, mask: np.ndarray, layout: MapLayout = "channels") -> np.ndarray:
     """LM-SARL's 4 x 4 maps (1 m cells) around each human, in that human's heading frame.
 
     Channel 0 marks cells holding another human, channels 1-2 hold those humans' mean velocity
     (rotated into the same frame), as CrowdNav's build_occupancy_maps with om_channel_size 3
     describes. Its code writes cell k's three channels at slots 2k, 2k+1, 2k+2 (stride 2, not 3),
-    so each cell's vy is averaged with the next cell's occupancy and slots 33-47 stay 0; we keep
-    the channels apart.
+    so each cell's vy is averaged with the next cell's occupancy and slots 33-47 stay 0. Layout
+    "channels" keeps the channels apart; "crowdnav" reproduces that code, which the published
+    LM-SARL learned from.
 
     Args:
         humans: (B, N, >=4) world-frame [px, py, vx, vy, ...]; mask: (B, N) real humans.
 
     Returns:
-        (B, N, 48) flattened maps, channel-major.
+        (B, N, 48) flattened maps: channel-major, or CrowdNav's slots.
     """
+    if layout not in MAP_LAYOUTS:
+        raise ValueError(f"unknown local map layout {layout!r}; choose one of {MAP_LAYOUTS}")
     b, n = mask.shape
     rel = humans[:, None, :, :2] - humans[:, :, None, :2]  # (B, N, N, 2): other j seen from i
     heading = np.arctan2(humans[..., 3], humans[..., 2])[:, :, None]  # (B, N, 1)
@@ -44,27 +51,44 @@ def local_maps(humans: np.ndarray, mask: np.ndarray) -> np.ndarray:
     onehot = (cell[..., None] == np.arange(cells)) & inside[..., None]  # (B, N, N, 16)
     count = onehot.sum(axis=2)  # (B, N, 16)
     safe = np.maximum(count, 1)
-    occupancy = (count > 0).astype(np.float64)
-    mean_vx = (onehot * vx[..., None]).sum(axis=2) / safe
-    mean_vy = (onehot * vy[..., None]).sum(axis=2) / safe
-    return np.concatenate([occupancy, mean_vx, mean_vy], axis=-1)
+    sum_vx = (onehot * vx[..., None]).sum(axis=2)
+    sum_vy = (onehot * vy[..., None]).sum(axis=2)
+    if layout == "crowdnav":
+        return _crowdnav_slots(count, sum_vx, sum_vy)
+    return np.concatenate([(count > 0).astype(np.float64), sum_vx / safe, sum_vy / safe], axis=-1)
+
+
+def _crowdnav_slots(count: np.ndarray, sum_vx: np.ndarray, sum_vy: np.ndarray) -> np.ndarray:
+    """CrowdNav's 48 slots: slot 2k averages a 1 per human in cell k with the vy of those in cell
+    k - 1, slot 2k + 1 is the mean vx of cell k; slots past 32 are never written."""
+    cells = count.shape[-1]
+    ones = np.concatenate([count, np.zeros_like(count[..., :1])], axis=-1)  # cells 0..16
+    vy_before = np.concatenate([np.zeros_like(sum_vy[..., :1]), sum_vy], axis=-1)
+    count_before = np.concatenate([np.zeros_like(count[..., :1]), count], axis=-1)
+    even = (ones + vy_before) / np.maximum(ones + count_before, 1)  # slots 0, 2, ..., 32
+    odd = sum_vx / np.maximum(count, 1)  # slots 1, 3, ..., 31
+    slots = np.zeros(count.shape[:-1] + (MAP_CHANNELS * cells,))
+    slots[..., 0:2 * cells + 1:2] = even
+    slots[..., 1:2 * cells:2] = odd
+    return slots
 
 
 def joint_features(robot: np.ndarray, humans: np.ndarray, mask: np.ndarray,
-                   with_local_map: bool = False) -> tuple[np.ndarray, np.ndarray]:
+                   local_map: MapLayout | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Network inputs for a batch of joint states.
 
     Args:
         robot: (B, 9) observation rows; humans: (B, N, 5); mask: (B, N) real humans.
+        local_map: the layout of LM-SARL's local maps, None for networks without them.
 
     Returns:
-        self_state (B, 6) and human_states (B, N, 7) [+ 48 map values with the local map];
+        self_state (B, 6) and human_states (B, N, 7) [+ 48 map values with a local map];
         padded humans are zeros.
     """
     self_state, human_states = to_robot_frame(robot, humans)
     # The planner moves holonomic robots only, whose heading the lookahead does not predict:
     # CrowdNav feeds theta = 0 for them, and so do we.
     self_state[:, 5] = 0.0
-    if with_local_map:
-        human_states = np.concatenate([human_states, local_maps(humans, mask)], axis=-1)
+    if local_map is not None:
+        human_states = np.concatenate([human_states, local_maps(humans, mask, local_map)], axis=-1)
     return self_state, np.where(mask[..., None], human_states, 0.0)

@@ -30,8 +30,10 @@ def save_atomic(obj: Any, path: str | Path) -> None:
     os.replace(tmp, path)
 
 
-def save_model(path: str | Path, policy: str, network: nn.Module, info: dict[str, Any]) -> None:
-    save_atomic({"policy": policy, "state_dict": network.state_dict(), "info": info}, path)
+def save_model(path: str | Path, policy: str, network: nn.Module, info: dict[str, Any],
+               options: dict[str, Any] | None = None) -> None:
+    """`options`: the keywords `make_network` built the network with (LM-SARL's map layout)."""
+    save_atomic({"policy": policy, "state_dict": network.state_dict(), "options": options or {}, "info": info}, path)
 
 
 def load_model(path: str | Path, policy: str | None = None) -> tuple[nn.Module, dict[str, Any]]:
@@ -49,7 +51,10 @@ def load_model(path: str | Path, policy: str | None = None) -> tuple[nn.Module, 
         raise ModelFileError(f"{path} is not a crowdnav model (no policy or weights inside)")
     if policy is not None and data["policy"] != policy:
         raise ModelFileError(f"{path} holds a {data['policy']} model, not {policy}")
-    network = make_network(data["policy"])
+    try:
+        network = make_network(data["policy"], **data.get("options", {}))
+    except (TypeError, ValueError) as err:
+        raise ModelFileError(f"{path}: cannot build its {data['policy']} network: {err}") from None
     try:
         network.load_state_dict(data["state_dict"])
     except RuntimeError as err:

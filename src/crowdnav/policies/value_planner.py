@@ -35,7 +35,7 @@ class Lookahead(NamedTuple):
 def evaluate_states(network: nn.Module, robot: np.ndarray, humans: np.ndarray, mask: np.ndarray,
                     ) -> dict[str, torch.Tensor]:
     """Forward a batch of observation rows (B, 9), (B, N, 5), (B, N) through the network."""
-    self_state, human_states = joint_features(robot, humans, mask, network.with_local_map)
+    self_state, human_states = joint_features(robot, humans, mask, network.local_map)
     return network(torch.as_tensor(self_state, dtype=torch.float32),
                    torch.as_tensor(human_states, dtype=torch.float32), torch.as_tensor(mask))
 

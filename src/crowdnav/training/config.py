@@ -4,8 +4,9 @@ from __future__ import annotations
 
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, PositiveInt, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, PositiveInt, ValidationError, model_validator
 
+from crowdnav.policies.features import MapLayout
 from crowdnav.presets import ConfigError, apply_overrides
 
 
@@ -29,6 +30,9 @@ class TrainConfig(BaseModel):
     # How the planner predicts the humans: CrowdNav's query_env (the simulator's true step) or
     # constant velocity; the model keeps it, and evaluation uses the same by default.
     lookahead: Literal["simulator", "constant_velocity"] = "simulator"
+    # LM-SARL's local maps: channels kept apart (as the paper describes) or laid out as CrowdNav's
+    # code does (see crowdnav.policies.features.local_maps).
+    local_map_layout: MapLayout = "channels"
     rl_episodes: int = Field(10000, ge=0)
     rl_learning_rate: PositiveFloat = 0.001
     batch_size: PositiveInt = 100
@@ -46,6 +50,17 @@ class TrainConfig(BaseModel):
     val_episodes: PositiveInt = 100
     envs: PositiveInt = 10  # episodes played in lockstep per rollout
     checkpoint_every_episodes: PositiveInt = 500
+
+
+    @model_validator(mode="after")
+    def _map_layout_needs_maps(self) -> TrainConfig:
+        if self.local_map_layout != "channels" and self.policy != "lm_sarl":
+            raise ValueError(f"local_map_layout applies to lm_sarl only, not {self.policy}")
+        return self
+
+    def network_options(self) -> dict[str, Any]:
+        """The keywords of `make_network` for this run's network."""
+        return {"local_map": self.local_map_layout} if self.policy == "lm_sarl" else {}
 
 
 TRAIN_PRESETS: dict[str, dict[str, Any]] = {

@@ -61,7 +61,7 @@ def max_steps(sim_config: SimConfig) -> int:
 def record_features(network: nn.Module, record: EpisodeRecord) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     obs = observations(record)
     mask = obs["human_mask"].astype(bool)
-    robot, humans = joint_features(obs["robot"], obs["humans"], mask, network.with_local_map)
+    robot, humans = joint_features(obs["robot"], obs["humans"], mask, network.local_map)
     return robot, humans, mask
 
 
@@ -139,10 +139,10 @@ class Run:
         self.train_sim, self.val_sim = sim_configs(config)
         torch.manual_seed(config.seed)
         self.rng = np.random.default_rng(config.seed)
-        self.network = make_network(config.policy)
+        self.network = make_network(config.policy, **config.network_options())
         self.target = copy.deepcopy(self.network)
         probe = joint_features(np.zeros((1, 9)), np.zeros((1, 1, 5)), np.ones((1, 1), bool),
-                               self.network.with_local_map)[1]
+                               self.network.local_map)[1]
         max_humans = make_scenario(self.train_sim.scenario, self.train_sim.robot).max_humans
         self.memory = ReplayMemory(config.capacity, max(max_humans, 1), ROBOT_DIM, probe.shape[-1],
                                    with_next_states=config.fresh_targets)
@@ -219,7 +219,7 @@ def keep_best(run: Run, out: Path, row: dict[str, Any]) -> None:
         run.best = score
         save_model(out / MODEL_FILE, run.config.policy, run.network,
                    {"episodes": run.episodes, "phase": row["phase"], **{k: v for k, v in row.items() if k.startswith("val_")},
-                    "train_config": run.config.model_dump(mode="json")})
+                    "train_config": run.config.model_dump(mode="json")}, run.config.network_options())
 
 
 def crossed(before: int, after: int, every: int) -> bool:

@@ -12,7 +12,7 @@ from crowdnav.policies.networks.common import mlp
 class CADRL(nn.Module):
     """MLP (150, 100, 100, 1) over [robot state, one human]; the value is the minimum over humans."""
 
-    with_local_map = False
+    local_map = None  # no local maps in the inputs
 
     def __init__(self, robot_dim: int = ROBOT_DIM, human_dim: int = HUMAN_DIM) -> None:
         super().__init__()

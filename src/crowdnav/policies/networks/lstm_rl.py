@@ -15,7 +15,7 @@ DISTANCE = 5  # column of the human state holding its distance to the robot
 class LSTMRL(nn.Module):
     """LSTM (hidden 50) over humans by decreasing distance; MLP (150, 100, 100, 1) on [robot, h_n]."""
 
-    with_local_map = False
+    local_map = None  # no local maps in the inputs
 
     def __init__(self, robot_dim: int = ROBOT_DIM, human_dim: int = HUMAN_DIM, hidden: int = 50) -> None:
         super().__init__()
