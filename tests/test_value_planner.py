@@ -19,8 +19,9 @@ STATE_FIELDS = ("human_position", "human_velocity", "human_goal", "human_radius"
                 "robot_heading", "robot_visible", "time")
 
 
+@pytest.mark.parametrize("network", ["sarl", "lm_sarl"])
 @pytest.mark.parametrize("transition", ["simulator", "constant_velocity"])
-def test_planner_matches_a_brute_force_over_actions(transition):
+def test_planner_matches_a_brute_force_over_actions(transition, network):
     torch.manual_seed(0)
     config = load_preset("crowdnav")
     sim = CrowdSimulator(config, 3)
@@ -28,7 +29,7 @@ def test_planner_matches_a_brute_force_over_actions(transition):
     for _ in range(8):  # move into the crossing so that humans are close
         sim.step(np.tile([0.0, 0.8], (3, 1)))
     obs = observe(sim.state)
-    planner = ValuePlanner(make_network("sarl").eval(), config.time_step, config.gamma, make_reward(config),
+    planner = ValuePlanner(make_network(network).eval(), config.time_step, config.gamma, make_reward(config),
                            transition=transition)
     planner.attach(sim)
     look = planner.lookahead(obs)

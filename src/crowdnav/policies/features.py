@@ -73,22 +73,28 @@ def _crowdnav_slots(count: np.ndarray, sum_vx: np.ndarray, sum_vy: np.ndarray) -
     return slots
 
 
-def joint_features(robot: np.ndarray, humans: np.ndarray, mask: np.ndarray,
-                   local_map: MapLayout | None = None) -> tuple[np.ndarray, np.ndarray]:
+def joint_features(robot: np.ndarray, humans: np.ndarray, mask: np.ndarray, local_map: MapLayout | None = None,
+                   robots_per_crowd: int = 1) -> tuple[np.ndarray, np.ndarray]:
     """Network inputs for a batch of joint states.
 
     Args:
-        robot: (B, 9) observation rows; humans: (B, N, 5); mask: (B, N) real humans.
+        robot: (B * robots_per_crowd, 9) observation rows; humans: (B, N, 5); mask: (B, N) real humans.
         local_map: the layout of LM-SARL's local maps, None for networks without them.
+        robots_per_crowd: consecutive robot rows that share one crowd (the planner's candidate
+            next states), so that each crowd's local maps are built once.
 
     Returns:
-        self_state (B, 6) and human_states (B, N, 7) [+ 48 map values with a local map];
-        padded humans are zeros.
+        self_state (B * robots_per_crowd, 6) and human_states (B * robots_per_crowd, N, 7)
+        [+ 48 map values with a local map]; padded humans are zeros.
     """
+    maps = None if local_map is None else local_maps(humans, mask, local_map)
+    if robots_per_crowd > 1:
+        humans, mask = np.repeat(humans, robots_per_crowd, axis=0), np.repeat(mask, robots_per_crowd, axis=0)
+        maps = None if maps is None else np.repeat(maps, robots_per_crowd, axis=0)
     self_state, human_states = to_robot_frame(robot, humans)
     # The planner moves holonomic robots only, whose heading the lookahead does not predict:
     # CrowdNav feeds theta = 0 for them, and so do we.
     self_state[:, 5] = 0.0
-    if local_map is not None:
-        human_states = np.concatenate([human_states, local_maps(humans, mask, local_map)], axis=-1)
+    if maps is not None:
+        human_states = np.concatenate([human_states, maps], axis=-1)
     return self_state, np.where(mask[..., None], human_states, 0.0)

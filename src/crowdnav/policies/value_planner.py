@@ -33,9 +33,11 @@ class Lookahead(NamedTuple):
 
 
 def evaluate_states(network: nn.Module, robot: np.ndarray, humans: np.ndarray, mask: np.ndarray,
-                    ) -> dict[str, torch.Tensor]:
-    """Forward a batch of observation rows (B, 9), (B, N, 5), (B, N) through the network."""
-    self_state, human_states = joint_features(robot, humans, mask, network.local_map)
+                    robots_per_crowd: int = 1) -> dict[str, torch.Tensor]:
+    """Forward a batch of observation rows (B * robots_per_crowd, 9), (B, N, 5), (B, N) through
+    the network (see `joint_features`)."""
+    self_state, human_states = joint_features(robot, humans, mask, network.local_map, robots_per_crowd)
+    mask = np.repeat(mask, robots_per_crowd, axis=0) if robots_per_crowd > 1 else mask
     return network(torch.as_tensor(self_state, dtype=torch.float32),
                    torch.as_tensor(human_states, dtype=torch.float32), torch.as_tensor(mask))
 
@@ -102,10 +104,9 @@ class ValuePlanner:
         next_robot[:, 2:4] = velocity.reshape(-1, 2)
         if next_humans is None:
             next_humans = self.transition.next_humans(obs, dt)
-        next_humans = np.repeat(next_humans, a, axis=0)
         attention = None
         with torch.inference_mode():
-            values = evaluate_states(self.network, next_robot, next_humans, np.repeat(mask, a, axis=0))["value"]
+            values = evaluate_states(self.network, next_robot, next_humans, mask, robots_per_crowd=a)["value"]
             if with_attention:
                 now = evaluate_states(self.network, obs["robot"], humans, mask)
                 attention = now["attention"].numpy() if "attention" in now else None
