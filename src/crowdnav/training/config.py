@@ -51,7 +51,6 @@ class TrainConfig(BaseModel):
     envs: PositiveInt = 10  # episodes played in lockstep per rollout
     checkpoint_every_episodes: PositiveInt = 500
 
-
     @model_validator(mode="after")
     def _map_layout_needs_maps(self) -> TrainConfig:
         if self.local_map_layout != "channels" and self.policy != "lm_sarl":
