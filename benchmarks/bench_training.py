@@ -16,6 +16,7 @@ import torch
 
 from common import best_time, machine, print_table
 from crowdnav.envs.observation import observe
+from crowdnav.policies.features import HUMAN_DIM, MAP_DIM
 from crowdnav.policies.networks import NETWORKS, make_network
 from crowdnav.policies.value_planner import ValuePlanner
 from crowdnav.presets import load_preset
@@ -49,7 +50,7 @@ def main() -> None:
                                    transition=transition)
             planner.attach(sim)
             decisions.append(best_time(lambda: planner.act(obs)))
-        human_dim = 7 if network.local_map is None else 55
+        human_dim = HUMAN_DIM if network.local_map is None else HUMAN_DIM + MAP_DIM
         samples = Batch(rng.normal(size=(10_000, 6)).astype(np.float32),
                         rng.normal(size=(10_000, 5, human_dim)).astype(np.float32), np.ones((10_000, 5), bool),
                         rng.normal(size=10_000).astype(np.float32))

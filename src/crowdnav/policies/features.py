@@ -13,6 +13,12 @@ HUMAN_DIM = 7  # px, py, vx, vy, radius, distance to robot, radius + robot radiu
 MAP_CELLS, MAP_CELL_SIZE, MAP_CHANNELS = 4, 1.0, 3  # LM-SARL's local map around each human
 MapLayout = Literal["channels", "crowdnav"]
 MAP_LAYOUTS: tuple[MapLayout, ...] = ("channels", "crowdnav")
+MAP_DIM = MAP_CHANNELS * MAP_CELLS * MAP_CELLS  # values a local map adds to each human's row
+
+
+def check_map_layout(layout: str) -> None:
+    if layout not in MAP_LAYOUTS:
+        raise ValueError(f"unknown local map layout {layout!r}; choose one of {MAP_LAYOUTS}")
 
 
 def local_maps(humans: np.ndarray, mask: np.ndarray, layout: MapLayout = "channels") -> np.ndarray:
@@ -31,8 +37,7 @@ def local_maps(humans: np.ndarray, mask: np.ndarray, layout: MapLayout = "channe
     Returns:
         (B, N, 48) flattened maps: channel-major, or CrowdNav's slots.
     """
-    if layout not in MAP_LAYOUTS:
-        raise ValueError(f"unknown local map layout {layout!r}; choose one of {MAP_LAYOUTS}")
+    check_map_layout(layout)
     b, n = mask.shape
     rel = humans[:, None, :, :2] - humans[:, :, None, :2]  # (B, N, N, 2): other j seen from i
     heading = np.arctan2(humans[..., 3], humans[..., 2])[:, :, None]  # (B, N, 1)
@@ -67,7 +72,7 @@ def _crowdnav_slots(count: np.ndarray, sum_vx: np.ndarray, sum_vy: np.ndarray) -
     count_before = np.concatenate([np.zeros_like(count[..., :1]), count], axis=-1)
     even = (ones + vy_before) / np.maximum(ones + count_before, 1)  # slots 0, 2, ..., 32
     odd = sum_vx / np.maximum(count, 1)  # slots 1, 3, ..., 31
-    slots = np.zeros(count.shape[:-1] + (MAP_CHANNELS * cells,))
+    slots = np.zeros(count.shape[:-1] + (MAP_DIM,))
     slots[..., 0:2 * cells + 1:2] = even
     slots[..., 1:2 * cells:2] = odd
     return slots

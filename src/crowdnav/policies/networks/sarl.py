@@ -5,7 +5,7 @@ from __future__ import annotations
 import torch
 from torch import nn
 
-from crowdnav.policies.features import HUMAN_DIM, MAP_CELLS, MAP_CHANNELS, MAP_LAYOUTS, ROBOT_DIM, MapLayout
+from crowdnav.policies.features import HUMAN_DIM, MAP_DIM, ROBOT_DIM, MapLayout, check_map_layout
 from crowdnav.policies.networks.common import masked_mean, mlp
 
 
@@ -43,7 +43,6 @@ class LMSARL(SARL):
     """SARL whose human inputs also carry a 4 x 4 local map (occupancy, mean velocity)."""
 
     def __init__(self, robot_dim: int = ROBOT_DIM, human_dim: int = HUMAN_DIM, local_map: MapLayout = "channels") -> None:
-        super().__init__(robot_dim, human_dim + MAP_CHANNELS * MAP_CELLS * MAP_CELLS)
-        if local_map not in MAP_LAYOUTS:
-            raise ValueError(f"unknown local map layout {local_map!r}; choose one of {MAP_LAYOUTS}")
+        super().__init__(robot_dim, human_dim + MAP_DIM)
+        check_map_layout(local_map)
         self.local_map = local_map  # how the features lay out the maps this network reads
