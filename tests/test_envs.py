@@ -84,6 +84,42 @@ def test_vector_env_matches_single_envs_and_autoresets(preset):
         np.testing.assert_allclose(obs["humans"][i], s_obs["humans"])
 
 
+def crowdnav_rotate(joint: np.ndarray) -> np.ndarray:
+    """CrowdNav's MultiHumanRL.rotate (unicycle branch for theta), transcribed from torch to NumPy.
+
+    joint: (B, 14) [px, py, vx, vy, radius, gx, gy, v_pref, theta, px1, py1, vx1, vy1, radius1].
+    """
+    s = joint.T
+    rot = np.arctan2(s[6] - s[1], s[5] - s[0])
+    dg = np.linalg.norm(np.stack([s[5] - s[0], s[6] - s[1]]), axis=0)
+    vx = s[2] * np.cos(rot) + s[3] * np.sin(rot)
+    vy = s[3] * np.cos(rot) - s[2] * np.sin(rot)
+    theta = s[8] - rot
+    vx1 = s[11] * np.cos(rot) + s[12] * np.sin(rot)
+    vy1 = s[12] * np.cos(rot) - s[11] * np.sin(rot)
+    px1 = (s[9] - s[0]) * np.cos(rot) + (s[10] - s[1]) * np.sin(rot)
+    py1 = (s[10] - s[1]) * np.cos(rot) - (s[9] - s[0]) * np.sin(rot)
+    da = np.linalg.norm(np.stack([s[0] - s[9], s[1] - s[10]]), axis=0)
+    return np.stack([dg, s[7], theta, s[4], vx, vy, px1, py1, vx1, vy1, s[13], da, s[4] + s[13]], axis=1)
+
+
+def test_robot_frame_matches_crowdnav_rotate_on_random_states():
+    rng = np.random.default_rng(3)
+    robot = rng.uniform(-6, 6, size=(50, 9))
+    robot[:, 4], robot[:, 7] = rng.uniform(0.1, 0.5, 50), rng.uniform(0.5, 1.5, 50)
+    humans = rng.uniform(-6, 6, size=(50, 4, 5))
+    humans[..., 4] = rng.uniform(0.1, 0.5, (50, 4))
+    r, h = to_robot_frame(robot, humans)
+    for i in range(4):
+        ref = crowdnav_rotate(np.concatenate([robot, humans[:, i]], axis=1))
+        # ours: [dg, v_pref, vx, vy, radius, theta]; CrowdNav: [dg, v_pref, theta, radius, vx, vy]
+        np.testing.assert_allclose(r[:, [0, 1, 4, 2, 3]], ref[:, [0, 1, 3, 4, 5]], atol=1e-12)
+        np.testing.assert_allclose(np.cos(r[:, 5]), np.cos(ref[:, 2]), atol=1e-12)
+        np.testing.assert_allclose(np.sin(r[:, 5]), np.sin(ref[:, 2]), atol=1e-12)
+        np.testing.assert_allclose(h[:, i], ref[:, 6:], atol=1e-12)
+    assert np.all((r[:, 5] >= -np.pi) & (r[:, 5] < np.pi))
+
+
 def test_robot_frame_puts_the_goal_on_the_x_axis():
     robot = np.array([[1.0, 1.0, 0.0, 1.0, 0.3, 1.0, 5.0, 1.0, np.pi / 2]])
     humans = np.array([[[1.0, 3.0, -1.0, 0.0, 0.3]]])

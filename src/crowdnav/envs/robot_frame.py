@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+from numba import njit
 
 
 def to_robot_frame(robot: np.ndarray, humans: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -16,19 +19,35 @@ def to_robot_frame(robot: np.ndarray, humans: np.ndarray) -> tuple[np.ndarray, n
         robot (E, 6): [distance to goal, v_pref, vx', vy', radius, heading - goal angle in [-pi, pi)];
         humans (E, N, 7): [px', py', vx', vy', radius, distance to robot, radius + robot radius].
     """
-    px, py, vx, vy, radius, gx, gy, v_pref, heading = (robot[:, k] for k in range(9))
-    angle = np.arctan2(gy - py, gx - px)
-    cos, sin = np.cos(angle)[:, None], np.sin(angle)[:, None]
-
-    def rotate(x, y):
-        return x * cos + y * sin, -x * sin + y * cos
-
-    rvx, rvy = rotate(vx[:, None], vy[:, None])
-    goal_dist = np.hypot(gx - px, gy - py)
-    relative_heading = np.mod(heading - angle + np.pi, 2 * np.pi) - np.pi
-    robot_out = np.stack([goal_dist, v_pref, rvx[:, 0], rvy[:, 0], radius, relative_heading], axis=1)
-    hx, hy = rotate(humans[..., 0] - px[:, None], humans[..., 1] - py[:, None])
-    hvx, hvy = rotate(humans[..., 2], humans[..., 3])
-    dist = np.hypot(humans[..., 0] - px[:, None], humans[..., 1] - py[:, None])
-    humans_out = np.stack([hx, hy, hvx, hvy, humans[..., 4], dist, humans[..., 4] + radius[:, None]], axis=-1)
+    robot = np.ascontiguousarray(robot, dtype=np.float64)
+    humans = np.ascontiguousarray(humans, dtype=np.float64)
+    robot_out = np.empty((robot.shape[0], 6))
+    humans_out = np.empty(humans.shape[:2] + (7,))
+    _rotate_rows(robot, humans, robot_out, humans_out)
     return robot_out, humans_out
+
+
+@njit(cache=True)
+def _rotate_rows(robot, humans, robot_out, humans_out):
+    # One compiled loop: the planner rotates 81 candidate states per decision, where NumPy's
+    # thirty-odd small array operations cost about a tenth of the decision.
+    for e in range(robot.shape[0]):
+        px, py, vx, vy, radius, gx, gy, v_pref, heading = robot[e]
+        angle = math.atan2(gy - py, gx - px)
+        cos, sin = math.cos(angle), math.sin(angle)
+        robot_out[e, 0] = math.hypot(gx - px, gy - py)
+        robot_out[e, 1] = v_pref
+        robot_out[e, 2] = vx * cos + vy * sin
+        robot_out[e, 3] = -vx * sin + vy * cos
+        robot_out[e, 4] = radius
+        robot_out[e, 5] = (heading - angle + math.pi) % (2 * math.pi) - math.pi
+        for i in range(humans.shape[1]):
+            dx, dy = humans[e, i, 0] - px, humans[e, i, 1] - py
+            hvx, hvy = humans[e, i, 2], humans[e, i, 3]
+            humans_out[e, i, 0] = dx * cos + dy * sin
+            humans_out[e, i, 1] = -dx * sin + dy * cos
+            humans_out[e, i, 2] = hvx * cos + hvy * sin
+            humans_out[e, i, 3] = -hvx * sin + hvy * cos
+            humans_out[e, i, 4] = humans[e, i, 4]
+            humans_out[e, i, 5] = math.hypot(dx, dy)
+            humans_out[e, i, 6] = humans[e, i, 4] + radius

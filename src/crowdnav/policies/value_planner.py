@@ -84,7 +84,7 @@ class ValuePlanner:
         e, n = mask.shape
         a = len(self.actions)
         dt = self.time_step
-        velocity = np.broadcast_to(self.actions, (e, a, 2))  # (E, A, 2)
+        velocity = self.actions[None].repeat(e, axis=0)  # (E, A, 2)
 
         # Reward of every action: the env's gap rule with the humans' current velocities.
         gaps = np.empty((e * a, n))
