@@ -1,4 +1,4 @@
-"""Typed configuration of value-network training; presets `paper`, `fast` and `smoke`."""
+"""Typed configuration of value-network training; presets `paper`, `fast`, `fresh` and `smoke`."""
 
 from __future__ import annotations
 
