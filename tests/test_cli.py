@@ -116,7 +116,7 @@ def test_simulate_with_a_robot_writes_its_track_last_and_the_outcome(tmp_path):
 @pytest.mark.parametrize("broken, field", [
     ({"humans": [{"position": [0, 0]}]}, "humans.0.goal"),
     ({"humans": [{"position": [0, 0], "goal": [1, 1], "radius": -1}]}, "humans.0.radius"),
-    ({"human_model": {"type": "orca", "neighbour_dist": 3}}, "human_model.orca.neighbour_dist"),
+    ({"human_model": {"type": "orca", "neighbour_dist": 3}}, "human_model.neighbour_dist"),
     ({"obstacles": [[0, 0, 1]]}, "obstacles.0"),
     ({"robot": {"position": [0, 0], "goal": [1, 1], "policy": "sarl9"}}, "robot.policy"),
 ])

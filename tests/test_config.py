@@ -35,7 +35,7 @@ def test_bad_value_names_the_field_and_allowed_values():
         load_preset("crowdnav", {"scenario.name": "zigzag"})
     with pytest.raises(ConfigError, match=r"time_step: Input should be greater than 0"):
         load_preset("crowdnav", {"time_step": -1})
-    with pytest.raises(ConfigError, match=r"human_model: .*'orca', 'social_force', 'linear', 'static'"):
+    with pytest.raises(ConfigError, match=r"human_model: .*unknown human model type 'boids'.*'linear', 'orca', 'social_force', 'static'"):
         load_preset("crowdnav", {"human_model": {"type": "boids"}})
 
 

@@ -7,8 +7,9 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-import crowdnav  # noqa: F401  (registers the ids)
-from crowdnav.envs import ENV_PRESETS, CrowdNavEnv, CrowdNavVectorEnv
+from gymnasium.vector import AutoresetMode
+
+from crowdnav.envs import ENV_PRESETS, CrowdNavEnv, CrowdNavVectorEnv  # registers the ids
 from crowdnav.envs.robot_frame import to_robot_frame
 
 
@@ -31,9 +32,23 @@ def test_continuous_actions():
 
 def test_test_case_option_plays_the_split_seed():
     env = CrowdNavEnv()
-    a, _ = env.reset(options={"split": "test", "case": 3})
-    b, _ = env.reset(seed=100 + 3)
+    a, info = env.reset(options={"split": "test", "case": 3})
+    b, _ = env.reset(options={"episode_seed": 100 + 3})
+    assert info["episode_seed"] == 103
     np.testing.assert_array_equal(a["humans"], b["humans"])
+
+
+def test_plain_seeds_never_play_validation_or_test_cases():
+    env, vec = CrowdNavEnv(), CrowdNavVectorEnv(num_envs=8)
+    held_out = env.config.splits.val + env.config.splits.test  # seeds below this are val and test cases
+    for seed in range(300):
+        _, info = env.reset(seed=seed)
+        assert info["episode_seed"] >= held_out
+        _, infos = vec.reset(seed=seed)
+        assert (infos["episode_seed"] >= held_out).all()
+    a, _ = env.reset(seed=7)
+    b, _ = env.reset(seed=7)
+    np.testing.assert_array_equal(a["humans"], b["humans"])  # still reproducible
 
 
 def test_bad_action_and_bad_action_type():
@@ -49,9 +64,9 @@ def test_bad_action_and_bad_action_type():
 def test_vector_env_matches_single_envs_and_autoresets(preset):
     vec = CrowdNavVectorEnv(num_envs=4, preset=preset)
     singles = [CrowdNavEnv(preset=preset) for _ in range(4)]
-    obs, _ = vec.reset(seed=10)
+    obs, _ = vec.reset(options={"episode_seeds": [10, 11, 12, 13]})
     for i, env in enumerate(singles):
-        single, _ = env.reset(seed=10 + i)
+        single, _ = env.reset(options={"episode_seed": 10 + i})
         np.testing.assert_array_equal(obs["humans"][i], single["humans"])
     rng = np.random.default_rng(0)
     done_seen = np.zeros(4, bool)
@@ -75,13 +90,58 @@ def test_vector_env_matches_single_envs_and_autoresets(preset):
     assert (reward[just_done] == 0).all() and not (terminated | truncated)[just_done].any()
     for i in just_done[:1]:
         single = CrowdNavEnv(preset=preset)
-        s_obs, _ = single.reset(seed=int(info["episode_seed"][i]))
+        s_obs, _ = single.reset(options={"episode_seed": int(info["episode_seed"][i])})
         np.testing.assert_allclose(obs["humans"][i], s_obs["humans"])
         actions = np.zeros(4, int)
         for _ in range(5):
             obs, *_ = vec.step(actions)
             s_obs, *_ = single.step(0)
         np.testing.assert_allclose(obs["humans"][i], s_obs["humans"])
+
+
+def test_same_step_autoreset_returns_the_final_observation():
+    kwargs = {"num_envs": 6, "action_type": "continuous"}
+    same = CrowdNavVectorEnv(autoreset_mode=AutoresetMode.SAME_STEP, **kwargs)
+    disabled = CrowdNavVectorEnv(autoreset_mode=AutoresetMode.DISABLED, **kwargs)
+    seeds = {"episode_seeds": [200, 201, 202, 203, 204, 205]}
+    same.reset(seed=1, options=seeds)
+    disabled.reset(options=seeds)
+    toward_goal = np.tile([0.0, 1.0], (6, 1))
+    for _ in range(40):
+        obs, reward, terminated, truncated, infos = same.step(toward_goal)
+        d_obs, d_reward, d_term, d_trunc, _ = disabled.step(toward_goal)
+        done = terminated | truncated
+        if done.any():
+            break
+    assert done.any()
+    np.testing.assert_array_equal(infos["_final_obs"], done)
+    for i in np.flatnonzero(done):
+        # The final observation is the one the episode ended in; the returned one starts a new episode.
+        np.testing.assert_array_equal(infos["final_obs"][i]["robot"], d_obs["robot"][i])
+        assert infos["final_info"][i]["outcome"] == infos["outcome"][i]
+        assert infos["episode_seed"][i] not in seeds["episode_seeds"]
+        np.testing.assert_array_equal(obs["robot"][i, 0:2], same.state.robot_position[i])
+        assert same.state.time[i] == 0.0
+    np.testing.assert_array_equal(reward, d_reward)
+
+
+def test_disabled_autoreset_freezes_finished_envs_until_a_masked_reset():
+    vec = CrowdNavVectorEnv(num_envs=2, action_type="continuous", autoreset_mode="Disabled")
+    vec.reset(options={"episode_seeds": [300, 301]})
+    for _ in range(200):
+        obs, reward, terminated, truncated, _ = vec.step(np.tile([0.0, 1.0], (2, 1)))
+        if (terminated | truncated).any():
+            break
+    ended = np.flatnonzero(terminated | truncated)[0]
+    frozen = obs["robot"][ended].copy()
+    obs, reward, terminated, truncated, infos = vec.step(np.tile([0.0, 1.0], (2, 1)))
+    np.testing.assert_array_equal(obs["robot"][ended], frozen)
+    assert reward[ended] == 0.0 and infos["outcome"][ended] == "running"
+    mask = np.zeros(2, bool)
+    mask[ended] = True
+    obs, infos = vec.reset(options={"reset_mask": mask, "split": "test", "cases": [0]})
+    assert infos["episode_seed"][ended] == 100
+    assert vec.state.time[ended] == 0.0
 
 
 def crowdnav_rotate(joint: np.ndarray) -> np.ndarray:

@@ -5,13 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from crowdnav.envs.observation import observe
-from crowdnav.envs.rollout import run_batch
+from crowdnav.envs.observation import DefaultObservation
+from crowdnav.envs.rollout import rollout_env, run_batch
 from crowdnav.policies import make_policy
 from crowdnav.presets import load_preset
-from crowdnav.sim.outcome import Outcome
+from crowdnav.sim.outcome import COLLISION, SUCCESS, TIMEOUT
 from crowdnav.sim.scenarios.file_scenario import FixedScenario
-from crowdnav.sim.simulator import CrowdSimulator
+from crowdnav.sim.simulator import Components, CrowdSimulator
 from crowdnav.sim.state import EpisodeStart
 
 
@@ -28,7 +28,7 @@ def start(humans, robot=((0.0, -4.0), (0.0, 4.0)), velocities=None, walls=None):
 
 def fixed_sim(episode, **overrides):
     config = load_preset("crowdnav", overrides)
-    sim = CrowdSimulator(config, 1, scenario=FixedScenario(episode))
+    sim = CrowdSimulator(config, 1, components=Components(scenario=FixedScenario(episode)))
     sim.reset([0])
     return sim
 
@@ -40,13 +40,13 @@ def test_time_limit_is_exact():
         if result.truncated[0]:
             break
     assert step * 0.25 == pytest.approx(24.0)
-    assert result.outcome[0] == Outcome.TIMEOUT and not result.terminated[0]
+    assert result.outcome[0] == TIMEOUT and not result.terminated[0]
 
 
 def test_success_when_the_step_ends_within_one_radius_of_the_goal():
     sim = fixed_sim(start([((5.0, 5.0), (5.0, 5.0))], robot=((0.0, 0.0), (0.0, 0.5))))
     result = sim.step(np.array([[0.0, 1.0]]))  # ends at 0.25, 0.25 m from the goal < 0.3
-    assert result.outcome[0] == Outcome.SUCCESS and result.terminated[0]
+    assert result.outcome[0] == SUCCESS and result.terminated[0]
     assert result.reward[0] == pytest.approx(1.0)
     np.testing.assert_allclose(sim.state.robot_position[0], [0.0, 0.25])  # it still moves
 
@@ -58,7 +58,7 @@ def test_collision_uses_the_humans_velocity_from_before_the_step():
     sim = fixed_sim(episode)
     result = sim.step(np.array([[0.0, 1.0]]))
     assert result.min_gap[0] == pytest.approx(0.7 - 0.25 - 0.6)
-    assert result.outcome[0] == Outcome.COLLISION
+    assert result.outcome[0] == COLLISION
     assert result.reward[0] == pytest.approx(-0.25)
     assert sim.state.human_position[0, 0, 1] > 0.7  # every agent moved on the ending step
 
@@ -88,9 +88,10 @@ def test_invisible_robot_is_ignored_by_humans_and_visible_one_is_not():
 def test_same_seed_same_episode_alone_or_in_a_batch_of_64():
     config = load_preset("crowdnav")
     seeds = list(range(100, 164))
-    batch = run_batch(CrowdSimulator(config, 64), make_policy("orca", config), seeds, 96)
+    policy = make_policy("orca", config)
+    batch = run_batch(rollout_env(config, 64, policy), policy, seeds, 96)
     for k in (0, 17, 63):
-        alone = run_batch(CrowdSimulator(config, 1), make_policy("orca", config), [seeds[k]], 96)[0]
+        alone = run_batch(rollout_env(config, 1, policy), policy, [seeds[k]], 96)[0]
         assert alone.outcome == batch[k].outcome
         np.testing.assert_array_equal(alone.robot_position, batch[k].robot_position)
         np.testing.assert_array_equal(alone.human_position, batch[k].human_position)
@@ -99,7 +100,7 @@ def test_same_seed_same_episode_alone_or_in_a_batch_of_64():
 def test_regoal_gives_arrived_humans_a_new_goal():
     config = load_preset("crowdnav", {"humans_regoal": True})
     episode = start([((0.0, 3.0), (0.0, 3.1))], robot=((-3.0, 0.0), (-3.0, -1.0)))
-    sim = CrowdSimulator(config, 1, scenario=FixedScenario(episode))
+    sim = CrowdSimulator(config, 1, components=Components(scenario=FixedScenario(episode)))
     sim.reset([0])
     sim.step(np.zeros((1, 2)))
     assert not np.allclose(sim.state.human_goal[0, 0], [0.0, 3.1])
@@ -110,7 +111,7 @@ def test_finished_envs_stay_frozen():
     sim = CrowdSimulator(config, 2)
     sim.reset([1, 2])
     before = sim.state.copy()
-    result = sim.step(make_policy("orca", config).act(observe(sim.state)), running=np.array([True, False]))
+    result = sim.step(make_policy("orca", config).act(DefaultObservation().observe(sim.state)), running=np.array([True, False]))
     np.testing.assert_array_equal(sim.state.human_position[1], before.human_position[1])
     np.testing.assert_array_equal(sim.state.robot_position[1], before.robot_position[1])
     assert result.reward[1] == 0.0

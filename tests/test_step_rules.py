@@ -9,9 +9,10 @@ import pytest
 
 from crowdnav.envs.actions import holonomic_lattice, lattice_speeds
 from crowdnav.sim.collision import step_gaps
-from crowdnav.sim.kinematics import Holonomic, Unicycle, make_kinematics
-from crowdnav.sim.outcome import Outcome
-from crowdnav.sim.reward import CrowdNavReward
+from crowdnav.sim.kinematics import KINEMATICS, Holonomic, Unicycle
+from crowdnav.sim.outcome import COLLISION, RUNNING, SUCCESS, TIMEOUT
+from crowdnav.sim.rewards import CrowdNavReward
+from crowdnav.sim.step_context import step_context
 
 
 def gaps(robot_pos, robot_vel, human_pos, human_vel, dt=0.25, r=0.3):
@@ -58,17 +59,34 @@ def test_unicycle_turns_then_drives():
 
 def test_unknown_kinematics_is_a_clear_error():
     with pytest.raises(ValueError, match="holonomic"):
-        make_kinematics("tank")
+        KINEMATICS.build("tank")
+
+
+def context_with_gaps(gap: np.ndarray, dt: float = 0.25):
+    """A step context of len(gap) robots standing still, each with one human `gap` m away."""
+    b = len(gap)
+    human = np.stack([gap + 0.6, np.zeros(b)], axis=1)[:, None]
+    return step_context(dt, np.zeros((b, 2)), np.zeros((b, 2)), np.full(b, 0.3), np.full((b, 2), 5.0), human,
+                        np.zeros((b, 1, 2)), np.full((b, 1), 0.3), np.ones((b, 1), bool), np.full((b, 1), -1),
+                        np.zeros(b), None)
 
 
 def test_reward_terms():
     reward = CrowdNavReward()
-    outcome = np.array([Outcome.SUCCESS, Outcome.COLLISION, Outcome.RUNNING, Outcome.RUNNING, Outcome.TIMEOUT])
-    gap = np.array([0.05, -0.1, 0.1, 0.5, 0.1])
-    total, terms = reward(outcome, gap, 0.25)
+    outcome = np.array([SUCCESS, COLLISION, RUNNING, RUNNING, TIMEOUT])
+    ctx = context_with_gaps(np.array([0.05, -0.1, 0.1, 0.5, 0.1]))
+    total, terms = reward(ctx, outcome)
     discomfort = (0.1 - 0.2) * 0.5 * 0.25
     np.testing.assert_allclose(total, [1.0, -0.25, discomfort, 0.0, discomfort])
     np.testing.assert_allclose(terms["success"] + terms["collision"] + terms["discomfort"], total)
+
+
+def test_reward_without_humans_is_finite():
+    ctx = step_context(0.25, np.zeros((2, 2)), np.zeros((2, 2)), np.full(2, 0.3), np.ones((2, 2)),
+                       np.zeros((2, 0, 2)), np.zeros((2, 0, 2)), np.zeros((2, 0)), np.zeros((2, 0), bool),
+                       np.zeros((2, 0), int), np.zeros(2), None)
+    total, _ = CrowdNavReward()(ctx, np.array([RUNNING, TIMEOUT]))
+    np.testing.assert_array_equal(total, [0.0, 0.0])
 
 
 def test_lattice_is_crowdnavs_81_actions():

@@ -6,11 +6,14 @@ import numpy as np
 import pytest
 import torch
 
-from crowdnav.envs.observation import observe
+from gymnasium.vector import AutoresetMode
+
+from crowdnav.envs.observation import DefaultObservation
+from crowdnav.envs.vector_env import CrowdNavVectorEnv
 from crowdnav.policies.networks import make_network
 from crowdnav.policies.value_planner import ValuePlanner, evaluate_states
 from crowdnav.presets import load_preset
-from crowdnav.sim.simulator import CrowdSimulator, make_reward
+from crowdnav.sim.simulator import CrowdSimulator, make_reward, make_termination
 from crowdnav.training.targets import discounted_returns, td_targets
 
 
@@ -24,14 +27,14 @@ STATE_FIELDS = ("human_position", "human_velocity", "human_goal", "human_radius"
 def test_planner_matches_a_brute_force_over_actions(transition, network):
     torch.manual_seed(0)
     config = load_preset("crowdnav")
-    sim = CrowdSimulator(config, 3)
-    sim.reset([5, 6, 7])
+    env = CrowdNavVectorEnv(3, config=config, action_type="continuous", privileged=True,
+                            autoreset_mode=AutoresetMode.DISABLED)
+    sim = env.sim
+    obs, _ = env.reset(options={"episode_seeds": [5, 6, 7]})
     for _ in range(8):  # move into the crossing so that humans are close
-        sim.step(np.tile([0.0, 0.8], (3, 1)))
-    obs = observe(sim.state)
+        obs, *_ = env.step(np.tile([0.0, 0.8], (3, 1)))
     planner = ValuePlanner(make_network(network).eval(), config.time_step, config.gamma, make_reward(config),
-                           transition=transition)
-    planner.attach(sim)
+                           make_termination(config), transition=transition)
     look = planner.lookahead(obs)
     discount = config.gamma ** (config.time_step * 1.0)
     for env in range(3):
@@ -45,7 +48,7 @@ def test_planner_matches_a_brute_force_over_actions(transition, network):
             # The env's own reward for this action equals the planner's.
             assert reward == look.rewards[env, k]
             if transition == "simulator":  # the state the simulator actually reached
-                after = observe(trial.state)
+                after = DefaultObservation().observe(trial.state)
                 robot, humans = after["robot"], after["humans"]
             else:  # the robot moved by the action, the humans at their current velocity
                 robot = obs["robot"][env:env + 1].copy()
@@ -60,28 +63,34 @@ def test_planner_matches_a_brute_force_over_actions(transition, network):
         assert planner.act_indices(obs)[env] == int(np.argmax(scores))
 
 
-def test_the_simulator_lookahead_refuses_a_foreign_observation():
+def test_the_simulator_lookahead_needs_the_privileged_observation():
     config = load_preset("crowdnav")
-    sim = CrowdSimulator(config, 2)
-    sim.reset([5, 6])
     planner = ValuePlanner(make_network("sarl").eval(), config.time_step, config.gamma, make_reward(config),
-                           transition="simulator")
-    with pytest.raises(RuntimeError, match="attach"):
-        planner.act(observe(sim.state))
-    other = CrowdSimulator(config, 2)
-    other.reset([8, 9])
-    planner.attach(other)
-    with pytest.raises(RuntimeError, match="attached simulator"):
-        planner.act(observe(sim.state))
+                           make_termination(config), transition="simulator")
+    assert planner.privileged
+    obs, _ = CrowdNavVectorEnv(2, config=config).reset(seed=0)
+    with pytest.raises(ValueError, match="privileged=True"):
+        planner.act(obs)
+    obs, _ = CrowdNavVectorEnv(2, config=config, privileged=True).reset(seed=0)
+    assert planner.act(obs).shape == (2, 2)
+
+
+def test_the_privileged_velocities_are_the_ones_the_next_step_takes():
+    config = load_preset("group_crossing")  # social force humans, visible robot
+    env = CrowdNavVectorEnv(4, config=config, action_type="continuous", privileged=True)
+    obs, _ = env.reset(seed=3)
+    for _ in range(5):
+        planned = obs["human_next_velocity"]
+        obs, *_ = env.step(np.tile([0.3, 0.2], (4, 1)))
+        np.testing.assert_array_equal(env.state.human_velocity * env.state.human_active[..., None], planned)
 
 
 def test_epsilon_one_explores_uniformly():
     config = load_preset("crowdnav")
-    sim = CrowdSimulator(config, 200)
-    sim.reset(list(range(200)))
+    obs, _ = CrowdNavVectorEnv(200, config=config).reset(seed=0)
     planner = ValuePlanner(make_network("cadrl"), config.time_step, config.gamma, make_reward(config),
-                           epsilon=1.0, rng=np.random.default_rng(0))
-    chosen = planner.act_indices(observe(sim.state))
+                           make_termination(config), epsilon=1.0, rng=np.random.default_rng(0))
+    chosen = planner.act_indices(obs)
     assert len(set(chosen.tolist())) > 60  # 200 draws over 81 actions
 
 

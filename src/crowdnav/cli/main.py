@@ -53,7 +53,7 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
         records = run_episodes(config, lambda: policy, seeds, batch_size=args.batch_size, progress=not args.quiet)
     except ValueError as err:  # e.g. a crowd that does not fit its scenario
         return _fail(str(err))
-    metrics = [episode_metrics(r, config.gamma, config.reward.discomfort_dist) for r in records]
+    metrics = [episode_metrics(r, config.gamma, config.discomfort_dist) for r in records]
     summary = summarize(metrics)
     visibility = "visible" if config.robot.visible else "invisible"
     title = (f"{args.policy} on {args.preset} ({config.scenario.name}, {config.scenario.num_humans} humans, "
@@ -65,7 +65,7 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
         result.update(policy=args.policy, preset=args.preset, split=args.split)
         write_json_atomic(out / "summary.json", result)
         write_csv_atomic(out / "episodes.csv", [
-            {"seed": r.seed, "outcome": m.outcome.name.lower(), "time": m.time,
+            {"seed": r.seed, "outcome": m.outcome, "time": m.time,
              "discounted_return": m.discounted_return, "discomfort_steps": m.discomfort_steps,
              "steps": m.steps, "path_length": m.path_length, "min_gap": m.min_gap}
             for r, m in zip(records, metrics)])
@@ -168,7 +168,7 @@ def cmd_presets(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from crowdnav.policies import LEARNED_POLICIES, POLICY_NAMES
+    from crowdnav.policies import LEARNED_POLICIES, POLICIES
     from crowdnav.training.config import TRAIN_PRESETS
     from crowdnav.sim.scenarios import SCENARIOS
     from crowdnav.sim.splits import SPLITS
@@ -178,7 +178,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
 
     ev = sub.add_parser("evaluate", help="run a policy over a seeded split and print the metrics table")
-    ev.add_argument("--policy", default="orca", choices=POLICY_NAMES)
+    ev.add_argument("--policy", default="orca", choices=POLICIES.names())
     ev.add_argument("--preset", default="crowdnav", help="see `crowdnav presets`")
     ev.add_argument("--split", default="test", choices=SPLITS)
     ev.add_argument("--episodes", type=int, default=None, help="first N cases of the split (default: all)")
@@ -186,7 +186,7 @@ def build_parser() -> argparse.ArgumentParser:
     vis.add_argument("--visible", dest="visible", action="store_true", default=None, help="humans see the robot")
     vis.add_argument("--invisible", dest="visible", action="store_false", help="humans ignore the robot")
     ev.add_argument("--humans", type=int, default=None, help="number of humans")
-    ev.add_argument("--scenario", default=None, choices=sorted(SCENARIOS))
+    ev.add_argument("--scenario", default=None, choices=SCENARIOS.names())
     ev.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                     help="override any config field, e.g. --set scenario.circle_radius=5")
     ev.add_argument("--safety-space", type=float, default=0.0, help="ORCA robot's extra radius (m)")

@@ -1,8 +1,11 @@
-"""Gymnasium adapters over the simulator."""
+"""Gymnasium adapters over the simulator. Importing this package registers the crowdnav env ids."""
 
 from __future__ import annotations
 
+import gymnasium as gym
+
 from crowdnav.envs.crowd_env import CrowdNavEnv
+from crowdnav.envs.observation import OBSERVATIONS, ObservationBuilder
 from crowdnav.envs.vector_env import CrowdNavVectorEnv
 
 # Registered ids and the preset each one plays.
@@ -16,8 +19,6 @@ ENV_PRESETS = {
 
 
 def register_envs() -> None:
-    import gymnasium as gym
-
     for env_id, preset in ENV_PRESETS.items():
         if env_id not in gym.registry:
             gym.register(env_id, entry_point="crowdnav.envs.crowd_env:CrowdNavEnv",
@@ -25,4 +26,6 @@ def register_envs() -> None:
                          kwargs={"preset": preset})
 
 
-__all__ = ["CrowdNavEnv", "CrowdNavVectorEnv", "ENV_PRESETS", "register_envs"]
+register_envs()
+
+__all__ = ["CrowdNavEnv", "CrowdNavVectorEnv", "ENV_PRESETS", "OBSERVATIONS", "ObservationBuilder", "register_envs"]

@@ -5,6 +5,8 @@ from __future__ import annotations
 import numpy as np
 from gymnasium import spaces
 
+from crowdnav.sim.config import SimConfig
+
 
 def lattice_speeds(v_pref: float, num_speeds: int = 5) -> np.ndarray:
     """Speeds spaced exponentially in (0, v_pref]: (e^((i+1)/n) - 1) / (e - 1) * v_pref."""
@@ -32,3 +34,16 @@ def continuous_space(kinematics: str, v_pref: float) -> spaces.Box:
     if kinematics == "holonomic":
         return spaces.Box(-v_pref, v_pref, (2,), np.float64)
     return spaces.Box(np.array([0.0, -np.pi]), np.array([v_pref, np.pi]), dtype=np.float64)
+
+
+ACTION_TYPES = ("discrete", "continuous")
+
+
+def action_table(config: SimConfig, action_type: str) -> np.ndarray | None:
+    """The lattice behind a Discrete action space, or None for continuous actions."""
+    if action_type not in ACTION_TYPES:
+        raise ValueError(f"unknown action_type {action_type!r}; choose one of {list(ACTION_TYPES)}")
+    if action_type == "continuous":
+        return None
+    robot = config.robot
+    return holonomic_lattice(robot.v_pref) if robot.kinematics == "holonomic" else unicycle_lattice(robot.v_pref)

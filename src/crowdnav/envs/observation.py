@@ -1,48 +1,127 @@
-"""The Dict observation: robot full state, padded human states with a mask, and walls."""
+"""Observations: the field layout, named in one place, and the registry of observation builders.
+
+The default observation is a Dict of "robot" (9: px, py, vx, vy, radius, gx, gy, v_pref, heading),
+"humans" (N, 5: px, py, vx, vy, radius) padded with zeros, "human_mask" (N,), "human_group" (N,)
+(group id, -1 for a lone walker or padding) and, with walls, "walls" (W, 4) and "wall_mask" (W,).
+Consumers index columns through `ROBOT` and `HUMAN`, never by number.
+
+An env made with `privileged=True` adds "human_next_velocity" (N, 2): the velocities the humans
+will take on the next step, known because they decide before the robot acts (what CrowdNav's
+`query_env` lookahead reads; a real robot cannot observe it).
+"""
 
 from __future__ import annotations
+
+from typing import NamedTuple, Protocol
 
 import numpy as np
 from gymnasium import spaces
 
+from crowdnav.sim.record import EpisodeRecord
+from crowdnav.sim.registry import Registry
 from crowdnav.sim.state import WorldState
 
 ROBOT_FIELDS = ("px", "py", "vx", "vy", "radius", "gx", "gy", "v_pref", "heading")
 HUMAN_FIELDS = ("px", "py", "vx", "vy", "radius")
 BIG = 1e4  # bound of positions and velocities in the spaces; the simulator never gets near it
+PRIVILEGED_KEY = "human_next_velocity"
 
 
-def observation_space(max_humans: int, max_walls: int) -> spaces.Dict:
-    """Space of one env's observation."""
-    items = {
-        "robot": spaces.Box(-BIG, BIG, (len(ROBOT_FIELDS),), np.float64),
-        "humans": spaces.Box(-BIG, BIG, (max_humans, len(HUMAN_FIELDS)), np.float64),
-        "human_mask": spaces.MultiBinary(max_humans),
-    }
-    if max_walls:
-        items["walls"] = spaces.Box(-BIG, BIG, (max_walls, 4), np.float64)
-        items["wall_mask"] = spaces.MultiBinary(max_walls)
-    return spaces.Dict(items)
+class RobotColumns(NamedTuple):
+    position: slice
+    velocity: slice
+    radius: int
+    goal: slice
+    v_pref: int
+    heading: int
 
 
-def observe(state: WorldState) -> dict[str, np.ndarray]:
-    """Batched observation (leading axis E) of every env; padded humans are all zeros."""
-    mask = state.human_active
-    robot = np.concatenate([
-        state.robot_position, state.robot_velocity, state.robot_radius[:, None], state.robot_goal,
-        state.robot_v_pref[:, None], state.robot_heading[:, None]], axis=1)
-    humans = np.concatenate([state.human_position, state.human_velocity, state.human_radius[..., None]], axis=2)
-    obs = {
+class HumanColumns(NamedTuple):
+    position: slice
+    velocity: slice
+    radius: int
+
+
+ROBOT = RobotColumns(slice(0, 2), slice(2, 4), 4, slice(5, 7), 7, 8)  # columns of ROBOT_FIELDS
+HUMAN = HumanColumns(slice(0, 2), slice(2, 4), 4)  # columns of HUMAN_FIELDS
+
+
+class ObservationBuilder(Protocol):
+    """World state -> observation; `space` is the Gymnasium space of one env's observation."""
+
+    def space(self, max_humans: int, max_walls: int) -> spaces.Dict: ...
+
+    def observe(self, state: WorldState) -> dict[str, np.ndarray]:
+        """Batched observation (leading axis E) of every env."""
+        ...
+
+
+OBSERVATIONS: Registry[ObservationBuilder] = Registry("observation")
+
+
+def layout(robot_position: np.ndarray, robot_velocity: np.ndarray, robot_radius: np.ndarray, robot_goal: np.ndarray,
+           robot_v_pref: np.ndarray, robot_heading: np.ndarray, human_position: np.ndarray, human_velocity: np.ndarray,
+           human_radius: np.ndarray, human_group: np.ndarray, human_mask: np.ndarray) -> dict[str, np.ndarray]:
+    """The default fields from batched arrays: robot (B, ...), humans (B, N, ...); padding zeroed."""
+    robot = np.concatenate([robot_position, robot_velocity, robot_radius[:, None], robot_goal,
+                            robot_v_pref[:, None], robot_heading[:, None]], axis=1)
+    humans = np.concatenate([human_position, human_velocity, human_radius[..., None]], axis=2)
+    return {
         "robot": robot,
-        "humans": np.where(mask[..., None], humans, 0.0),
-        "human_mask": mask.astype(np.int8),
+        "humans": np.where(human_mask[..., None], humans, 0.0),
+        "human_mask": human_mask.astype(np.int8),
+        "human_group": np.where(human_mask, human_group, -1).astype(np.int64),
     }
-    if state.walls.shape[1]:
-        obs["walls"] = np.where(state.wall_active[..., None], state.walls, 0.0)
-        obs["wall_mask"] = state.wall_active.astype(np.int8)
+
+
+class DefaultObservation:
+    """The full per-human state in the world frame (see the module docstring)."""
+
+    def space(self, max_humans: int, max_walls: int) -> spaces.Dict:
+        items = {
+            "robot": spaces.Box(-BIG, BIG, (len(ROBOT_FIELDS),), np.float64),
+            "humans": spaces.Box(-BIG, BIG, (max_humans, len(HUMAN_FIELDS)), np.float64),
+            "human_mask": spaces.MultiBinary(max_humans),
+            "human_group": spaces.Box(-1, np.iinfo(np.int32).max, (max_humans,), np.int64),
+        }
+        if max_walls:
+            items["walls"] = spaces.Box(-BIG, BIG, (max_walls, 4), np.float64)
+            items["wall_mask"] = spaces.MultiBinary(max_walls)
+        return spaces.Dict(items)
+
+    def observe(self, state: WorldState) -> dict[str, np.ndarray]:
+        s = state
+        obs = layout(s.robot_position, s.robot_velocity, s.robot_radius, s.robot_goal, s.robot_v_pref,
+                     s.robot_heading, s.human_position, s.human_velocity, s.human_radius, s.human_group,
+                     s.human_active)
+        if s.walls.shape[1]:
+            obs["walls"] = np.where(s.wall_active[..., None], s.walls, 0.0)
+            obs["wall_mask"] = s.wall_active.astype(np.int8)
+        return obs
+
+
+OBSERVATIONS.register("default")(DefaultObservation)
+
+
+def make_observation(observation: str | ObservationBuilder) -> ObservationBuilder:
+    return OBSERVATIONS.build(observation) if isinstance(observation, str) else observation
+
+
+def record_observations(record: EpisodeRecord) -> dict[str, np.ndarray]:
+    """The default observation before each of the T steps of a record, batched (T, ...), with the
+    privileged next velocities (those the record shows the humans taking on each step).
+
+    Walls are left out: the value networks do not see them.
+    """
+    t, n = record.steps, record.human_radius.shape[0]
+    obs = layout(record.robot_position[:t], record.robot_velocity[:t], np.full(t, record.robot_radius),
+                 np.broadcast_to(record.robot_goal, (t, 2)), np.full(t, record.robot_v_pref),
+                 record.robot_heading[:t], record.human_position[:t], record.human_velocity[:t],
+                 np.broadcast_to(record.human_radius, (t, n)), np.broadcast_to(record.human_group, (t, n)),
+                 np.ones((t, n), dtype=bool))
+    obs[PRIVILEGED_KEY] = record.human_velocity[1 : t + 1]
     return obs
 
 
 def unbatch(obs: dict[str, np.ndarray], env: int) -> dict[str, np.ndarray]:
     return {k: v[env] for k, v in obs.items()}
-

@@ -1,4 +1,8 @@
-"""A batched Gymnasium VectorEnv: all envs step through the simulator's kernels in one call."""
+"""A batched Gymnasium VectorEnv: all envs step through the simulator's kernels in one call.
+
+This is crowdnav's one stepping path: the single `CrowdNavEnv`, evaluation and training all step
+episodes through it.
+"""
 
 from __future__ import annotations
 
@@ -9,35 +13,78 @@ import numpy as np
 from gymnasium.vector import AutoresetMode
 from gymnasium.vector.utils import batch_space
 
-from crowdnav.envs.actions import continuous_space
-from crowdnav.envs.crowd_env import action_table, resolve_config
-from crowdnav.envs.observation import observation_space, observe
+from crowdnav.envs.actions import action_table, continuous_space
+from crowdnav.envs.observation import PRIVILEGED_KEY, BIG, ObservationBuilder, make_observation, unbatch
+from crowdnav.presets import load_preset
 from crowdnav.sim.config import SimConfig
-from crowdnav.sim.outcome import Outcome
-from crowdnav.sim.simulator import CrowdSimulator
-from crowdnav.sim.splits import random_train_seed
+from crowdnav.sim.outcome import outcome_names
+from crowdnav.sim.simulator import Components, CrowdSimulator, StepResult
+from crowdnav.sim.splits import case_seed, random_train_seed
+from crowdnav.sim.state import WorldState
 
-OUTCOME_NAMES = np.array([o.name.lower() for o in Outcome])
+
+def resolve_config(preset: str, config: SimConfig | None, overrides: dict[str, Any] | None) -> SimConfig:
+    if config is not None:
+        if overrides:
+            raise ValueError("pass either config or overrides, not both")
+        return config
+    return load_preset(preset, overrides)
+
+
+def episode_seeds(options: dict[str, Any], rng: np.random.Generator, config: SimConfig, count: int) -> list[int]:
+    """Episode seeds for `count` envs: options "episode_seeds" (raw seeds), or "split" with "cases"
+    (or one "case"), else training-split seeds drawn from `rng`."""
+    if "episode_seeds" in options:
+        seeds = [int(s) for s in np.atleast_1d(options["episode_seeds"])]
+    elif "cases" in options or "case" in options:
+        cases = np.atleast_1d(options["cases"] if "cases" in options else options["case"])
+        seeds = [case_seed(config.splits, options.get("split", "test"), int(k)) for k in cases]
+    else:
+        return [random_train_seed(rng, config.splits) for _ in range(count)]
+    if len(seeds) != count:
+        raise ValueError(f"got {len(seeds)} episode seeds or cases for {count} envs")
+    return seeds
 
 
 class CrowdNavVectorEnv(gym.vector.VectorEnv):
-    """`num_envs` CrowdNavEnv episodes in lockstep, with next-step autoreset.
+    """`num_envs` CrowdNavEnv episodes in lockstep.
 
-    Spaces and rewards are those of `CrowdNavEnv`, batched. After an env's episode ends, its next
-    `step` ignores the action and starts a new episode (Gymnasium's NEXT_STEP autoreset).
-    `reset(seed=s)` gives env i the episode seed s + i (or pass a list of seeds); later episodes
-    draw training-split seeds from a generator seeded by `seed`.
+    Spaces and rewards are those of `CrowdNavEnv`, batched. Autoreset (Gymnasium's modes):
+    NEXT_STEP (default): the step after an episode ends ignores that env's action and starts a new
+    episode. SAME_STEP: the new episode starts in the step that ends the old one, whose last
+    observation and info are in `infos["final_obs"]` / `infos["final_info"]` (masks `_final_obs`,
+    `_final_info`), as Stable-Baselines3 expects. DISABLED: a finished env stays frozen (reward 0,
+    outcome "running") until `reset(options={"reset_mask": mask})`.
+
+    Seeds: `reset(seed=s)` seeds the generator that draws training-split episodes, so no plain seed
+    ever plays a validation or test case; those are reached through `options={"split": "test",
+    "cases": [...]}` (one case per env), or `options={"episode_seeds": [...]}` for raw episode seeds.
+    With `options["reset_mask"]` only the masked envs restart (seeds and cases then count those).
+
+    Args:
+        components: simulator components passed from Python (see `crowdnav.sim.simulator.Components`).
+        observation: a registered observation builder's name, or a builder.
+        privileged: add the humans' next velocities to the observation (simulator lookahead).
+        action_type: "discrete" (the lattice) or "continuous" (kinematics units).
     """
 
-    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
-
     def __init__(self, num_envs: int = 8, preset: str = "crowdnav", config: SimConfig | None = None,
-                 overrides: dict[str, Any] | None = None, action_type: str = "discrete") -> None:
+                 overrides: dict[str, Any] | None = None, action_type: str = "discrete",
+                 components: Components | None = None, observation: str | ObservationBuilder = "default",
+                 privileged: bool = False, autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP) -> None:
         self.config = resolve_config(preset, config, overrides)
         self.num_envs = num_envs
-        self.sim = CrowdSimulator(self.config, num_envs=num_envs)
+        self.autoreset_mode = AutoresetMode(autoreset_mode)
+        self.metadata = {"autoreset_mode": self.autoreset_mode, "render_modes": []}
+        self.sim = CrowdSimulator(self.config, num_envs=num_envs, components=components)
+        self.observation = make_observation(observation)
+        self.privileged = privileged
         self.actions = action_table(self.config, action_type)
-        self.single_observation_space = observation_space(self.sim.scenario.max_humans, self.sim.scenario.max_walls)
+        space = self.observation.space(self.sim.scenario.max_humans, self.sim.scenario.max_walls)
+        if privileged:
+            space = gym.spaces.Dict({**space.spaces, PRIVILEGED_KEY: gym.spaces.Box(
+                -BIG, BIG, (self.sim.scenario.max_humans, 2), np.float64)})
+        self.single_observation_space = space
         if self.actions is None:
             self.single_action_space = continuous_space(self.config.robot.kinematics, self.config.robot.v_pref)
         else:
@@ -45,25 +92,34 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
         self.observation_space = batch_space(self.single_observation_space, num_envs)
         self.action_space = batch_space(self.single_action_space, num_envs)
         self._seed_rng = np.random.default_rng()
-        self._needs_reset = np.zeros(num_envs, dtype=bool)
+        self._ended = np.zeros(num_envs, dtype=bool)  # episode over, not yet restarted
         self.episode_seeds = np.zeros(num_envs, dtype=np.int64)
+        self.last_step: StepResult | None = None
+
+    @property
+    def state(self) -> WorldState:
+        """The simulator's world state (read it; stepping is the env's job)."""
+        return self.sim.state
+
+    def observe(self) -> dict[str, np.ndarray]:
+        obs = self.observation.observe(self.sim.state)
+        if self.privileged:
+            obs[PRIVILEGED_KEY] = self.sim.planned_human_velocity().copy()
+        return obs
 
     def reset(self, *, seed: int | Sequence[int] | None = None, options: dict[str, Any] | None = None):
-        if seed is None:
-            self._seed_rng = np.random.default_rng()
-            seeds = [random_train_seed(self._seed_rng, self.config.splits) for _ in range(self.num_envs)]
-        elif isinstance(seed, (int, np.integer)):
-            self._seed_rng = np.random.default_rng(int(seed))
-            seeds = [int(seed) + i for i in range(self.num_envs)]
-        else:
-            seeds = [int(s) for s in seed]
-            if len(seeds) != self.num_envs:
-                raise ValueError(f"got {len(seeds)} seeds for {self.num_envs} envs")
-            self._seed_rng = np.random.default_rng(seeds)
-        self.sim.reset(seeds)
-        self.episode_seeds[:] = seeds
-        self._needs_reset[:] = False
-        return observe(self.sim.state), {"episode_seed": self.episode_seeds.copy()}
+        options = dict(options or {})
+        if seed is not None:
+            self._seed_rng = np.random.default_rng(seed if isinstance(seed, (int, np.integer)) else list(seed))
+        mask = np.asarray(options.pop("reset_mask", np.ones(self.num_envs, dtype=bool)), dtype=bool)
+        if mask.shape != (self.num_envs,):
+            raise ValueError(f"reset_mask must have shape ({self.num_envs},), got {mask.shape}")
+        envs = np.flatnonzero(mask)
+        seeds = episode_seeds(options, self._seed_rng, self.config, envs.size)
+        self.sim.reset(seeds, envs)
+        self.episode_seeds[envs] = seeds
+        self._ended[envs] = False
+        return self.observe(), {"episode_seed": self.episode_seeds.copy()}
 
     def _robot_actions(self, actions: np.ndarray) -> np.ndarray:
         if self.actions is not None:
@@ -72,22 +128,55 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
                 raise ValueError(f"actions must lie in [0, {len(self.actions)})")
             return self.actions[index]
         space = self.single_action_space
-        return np.clip(np.asarray(actions, dtype=np.float64).reshape(self.num_envs, 2), space.low, space.high)
+        action = np.asarray(actions, dtype=np.float64).reshape(self.num_envs, 2)
+        if not np.isfinite(action).all():
+            raise ValueError("robot action contains NaN or inf")
+        return np.clip(action, space.low, space.high)
+
+    def episode_seed_from(self, rng: np.random.Generator) -> int:
+        """A training-split episode seed drawn from `rng`."""
+        return random_train_seed(rng, self.config.splits)
+
+    def _restart(self, envs: np.ndarray) -> None:
+        seeds = [self.episode_seed_from(self._seed_rng) for _ in envs]
+        self.sim.reset(seeds, envs)
+        self.episode_seeds[envs] = seeds
 
     def step(self, actions: np.ndarray):
-        restart = np.flatnonzero(self._needs_reset)
-        running = ~self._needs_reset
+        running = ~self._ended
+        if self.autoreset_mode == AutoresetMode.NEXT_STEP and self._ended.any():
+            restart = np.flatnonzero(self._ended)
+        else:
+            restart = np.zeros(0, dtype=np.int64)
         result = self.sim.step(self._robot_actions(actions), running=running)
+        self.last_step = result
         if restart.size:
-            seeds = [random_train_seed(self._seed_rng, self.config.splits) for _ in restart]
-            self.sim.reset(seeds, restart)
-            self.episode_seeds[restart] = seeds
-        done = result.terminated | result.truncated
-        self._needs_reset = done & running
+            self._restart(restart)
+            self._ended[restart] = False
+        done = (result.terminated | result.truncated) & running
         infos: dict[str, Any] = {
-            "outcome": OUTCOME_NAMES[result.outcome],
+            "outcome": outcome_names(result.outcome),
             "min_gap": result.min_gap,
             "episode_seed": self.episode_seeds.copy(),
         }
         infos.update({f"reward_{k}": v for k, v in result.reward_terms.items()})
-        return observe(self.sim.state), result.reward, result.terminated, result.truncated, infos
+        if self.autoreset_mode == AutoresetMode.SAME_STEP and done.any():
+            ended = np.flatnonzero(done)
+            final_obs = unbatch_all(self.observe(), ended, self.num_envs)
+            final_info = np.full(self.num_envs, None, dtype=object)
+            for env in ended:
+                final_info[env] = {k: v[env] for k, v in infos.items()}
+            self._restart(ended)
+            infos["episode_seed"] = self.episode_seeds.copy()
+            infos.update(final_obs=final_obs, _final_obs=done, final_info=final_info, _final_info=done)
+        else:
+            self._ended |= done
+        return self.observe(), result.reward, result.terminated, result.truncated, infos
+
+
+def unbatch_all(obs: dict[str, np.ndarray], envs: np.ndarray, num_envs: int) -> np.ndarray:
+    """An object array (E,) holding the observation dicts of `envs` and None elsewhere."""
+    out = np.full(num_envs, None, dtype=object)
+    for env in envs:
+        out[env] = unbatch(obs, int(env))
+    return out

@@ -6,9 +6,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-from crowdnav.policies.transition import ConstantVelocity, SimulatorStep
+from crowdnav.envs.observation import record_observations
 from crowdnav.policies.value_planner import ValuePlanner
-from crowdnav.sim.record import EpisodeRecord, observations
+from crowdnav.sim.record import EpisodeRecord
 
 
 class PlannerAnnotations(NamedTuple):
@@ -20,13 +20,8 @@ class PlannerAnnotations(NamedTuple):
 def annotate(record: EpisodeRecord, planner: ValuePlanner) -> PlannerAnnotations:
     """Re-run the planner on every state of the record (walls aside, as the networks ignore them).
 
-    A planner that looks ahead with the simulator sees the humans' recorded next states, which are
-    what the simulator gave; the last state, with no next one, falls back to constant velocity.
+    A planner that looks ahead with the simulator sees the humans' recorded next velocities, which
+    are what the simulator gave.
     """
-    obs = observations(record)
-    next_humans = None
-    if isinstance(planner.transition, SimulatorStep):
-        next_humans = ConstantVelocity().next_humans(obs, record.time_step)
-        next_humans[:-1] = obs["humans"][1:]
-    look = planner.lookahead(obs, with_attention=True, next_humans=next_humans)
+    look = planner.lookahead(record_observations(record), with_attention=True)
     return PlannerAnnotations(look.attention, look.scores, planner.actions)

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from crowdnav.sim.metrics import EpisodeMetrics
-from crowdnav.sim.outcome import Outcome
+from crowdnav.sim.outcome import outcome_kind, terminal_outcomes
 
 Z95 = 1.959963984540054  # two-sided 95% normal quantile
 
@@ -45,19 +45,21 @@ def mean(values: np.ndarray) -> Estimate:
 
 
 def summarize(metrics: list[EpisodeMetrics]) -> dict[str, Estimate | int]:
-    """The evaluation table: rates over all episodes, time to goal and path length over successes,
-    discomfort over all steps (CrowdNav's 'frequency of being in danger')."""
+    """The evaluation table: rates over all episodes (success: every outcome that counts as one;
+    then one rate per ending outcome of the table and any other seen), time to goal and path length
+    over successes, discomfort over all steps (CrowdNav's 'frequency of being in danger')."""
     n = len(metrics)
-    outcomes = np.array([m.outcome for m in metrics])
-    success = outcomes == Outcome.SUCCESS
+    outcomes = np.array([m.outcome for m in metrics], dtype=object)
+    success = np.array([outcome_kind(o).success for o in outcomes], dtype=bool)
     steps = sum(m.steps for m in metrics)
     close_steps = sum(m.discomfort_steps for m in metrics)
     close_gaps = [m.discomfort_gap_sum for m in metrics]
+    names = [o for o in terminal_outcomes() if o != "success"]
+    names += sorted({o for o in outcomes if o not in names and o != "success"})
     return {
         "episodes": n,
         "success_rate": rate(int(success.sum()), n),
-        "collision_rate": rate(int((outcomes == Outcome.COLLISION).sum()), n),
-        "timeout_rate": rate(int((outcomes == Outcome.TIMEOUT).sum()), n),
+        **{f"{name}_rate": rate(int((outcomes == name).sum()), n) for name in names},
         "time_to_goal": mean(np.array([m.time for m in metrics])[success]),
         "discounted_return": mean(np.array([m.discounted_return for m in metrics])),
         "discomfort_frequency": rate(close_steps, steps),
@@ -83,7 +85,9 @@ LABELS = {
 
 def format_table(summary: dict[str, Estimate | int], title: str) -> str:
     lines = [title, f"{'metric':<38}{'value':>10}   95% CI"]
-    for key, label in LABELS.items():
+    rates = {k: k.removesuffix("_rate").replace("_", " ") + " rate" for k in summary
+             if k.endswith("_rate") and k not in LABELS}
+    for key, label in {**LABELS, **rates}.items():
         e = summary[key]
         assert isinstance(e, Estimate)
         ci = "" if math.isnan(e.low) else f"[{e.low:.3f}, {e.high:.3f}]"

@@ -1,8 +1,9 @@
-"""Robot policies, built by name with `make_policy`."""
+"""Robot policies, registered by name in `POLICIES` and built with `make_policy`."""
 
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any, Callable
 
 from crowdnav.policies.base import RobotPolicy
 from crowdnav.policies.model_files import ModelFileError, load_model, pretrained_path
@@ -13,39 +14,62 @@ from crowdnav.policies.transition import TransitionName
 from crowdnav.policies.value_planner import ValuePlanner
 from crowdnav.sim.config import ORCAConfig, SimConfig, SocialForceConfig
 from crowdnav.sim.humans import orca_params
-from crowdnav.sim.simulator import make_reward
+from crowdnav.sim.registry import Registry
+from crowdnav.sim.simulator import Components, make_reward, make_termination
 
+# A factory takes the setting and the keyword options of `make_policy`.
+POLICIES: Registry[RobotPolicy] = Registry("policy")
 SCRIPTED_POLICIES = ("orca", "social_force", "linear")
 LEARNED_POLICIES = ("cadrl", "lstm_rl", "sarl", "lm_sarl")
-POLICY_NAMES = SCRIPTED_POLICIES + LEARNED_POLICIES
+
+
+@POLICIES.register("orca")
+def _orca(config: SimConfig, safety_space: float = 0.0, **_: Any) -> ORCARobot:
+    """ORCA with the humans' parameters when they walk by ORCA, CrowdNav's defaults otherwise."""
+    orca = config.human_model if config.human_model.type == "orca" else ORCAConfig()
+    return ORCARobot(config.time_step, orca_params(orca), safety_space, config.robot.kinematics)
+
+
+@POLICIES.register("social_force")
+def _social_force(config: SimConfig, **_: Any) -> SocialForceRobot:
+    sf = config.human_model if config.human_model.type == "social_force" else SocialForceConfig()
+    return SocialForceRobot(config.time_step, sf, config.robot.kinematics)
+
+
+@POLICIES.register("linear")
+def _linear(config: SimConfig, **_: Any) -> StraightLineRobot:
+    return StraightLineRobot(config.robot.kinematics)
+
+
+def _learned(name: str) -> Callable[..., ValuePlanner]:
+    def build(config: SimConfig, model: str | Path | None = None, lookahead: TransitionName | None = None,
+              components: Components | None = None, **_: Any) -> ValuePlanner:
+        return load_planner(name, config, model, lookahead, components)
+
+    return build
+
+
+for _name in LEARNED_POLICIES:
+    POLICIES.register(_name)(_learned(_name))
 
 
 def make_policy(name: str, config: SimConfig, safety_space: float = 0.0, model: str | Path | None = None,
-                lookahead: TransitionName | None = None) -> RobotPolicy:
+                lookahead: TransitionName | None = None, components: Components | None = None) -> RobotPolicy:
     """A robot policy for the given setting.
 
-    'orca' uses the humans' ORCA parameters when they walk by ORCA (CrowdNav's defaults otherwise);
-    'social_force' likewise; 'linear' goes straight to the goal. The learned policies plan one
-    step ahead with the value network in `model` (a model file or training directory; by default
-    the one shipped with the package), predicting the humans as `lookahead` says (by default as
-    the model was trained; see `crowdnav.policies.transition`).
+    'orca' and 'social_force' use the humans' parameters when the humans walk by that model;
+    'linear' goes straight to the goal. The learned policies plan one step ahead with the value
+    network in `model` (a model file or training directory; by default the one shipped with the
+    package), predicting the humans as `lookahead` says (by default as the model was trained; see
+    `crowdnav.policies.transition`), and scoring actions with the reward and termination of
+    `components` or the config.
     """
-    if name in LEARNED_POLICIES:
-        return load_planner(name, config, model, lookahead)
-    kinematics = config.robot.kinematics
-    if name == "orca":
-        orca = config.human_model if isinstance(config.human_model, ORCAConfig) else ORCAConfig()
-        return ORCARobot(config.time_step, orca_params(orca), safety_space, kinematics)
-    if name == "social_force":
-        sf = config.human_model if isinstance(config.human_model, SocialForceConfig) else SocialForceConfig()
-        return SocialForceRobot(config.time_step, sf, kinematics)
-    if name == "linear":
-        return StraightLineRobot(kinematics)
-    raise ValueError(f"unknown policy {name!r}; choose one of {list(POLICY_NAMES)}")
+    return POLICIES.build(name, config, safety_space=safety_space, model=model, lookahead=lookahead,
+                          components=components)
 
 
 def load_planner(name: str, config: SimConfig, model: str | Path | None = None,
-                 lookahead: TransitionName | None = None) -> ValuePlanner:
+                 lookahead: TransitionName | None = None, components: Components | None = None) -> ValuePlanner:
     if config.robot.kinematics != "holonomic":
         raise ValueError(f"the {name} planner supports holonomic robots only")
     path = Path(model) if model is not None else pretrained_path(name)
@@ -55,9 +79,10 @@ def load_planner(name: str, config: SimConfig, model: str | Path | None = None,
     network, info = load_model(path, name)
     # Models from before the lookahead option were all trained at constant velocity.
     lookahead = lookahead or info.get("train_config", {}).get("lookahead", "constant_velocity")
-    return ValuePlanner(network, config.time_step, config.gamma, make_reward(config), config.robot.v_pref,
-                        transition=lookahead)
+    c = components or Components()
+    return ValuePlanner(network, config.time_step, config.gamma, c.reward or make_reward(config),
+                        c.termination or make_termination(config), config.robot.v_pref, transition=lookahead)
 
 
-__all__ = ["RobotPolicy", "ORCARobot", "SocialForceRobot", "StraightLineRobot", "ValuePlanner", "POLICY_NAMES",
+__all__ = ["RobotPolicy", "ORCARobot", "SocialForceRobot", "StraightLineRobot", "ValuePlanner", "POLICIES",
            "SCRIPTED_POLICIES", "LEARNED_POLICIES", "make_policy", "load_planner"]

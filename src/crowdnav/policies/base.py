@@ -6,10 +6,15 @@ from typing import Protocol
 
 import numpy as np
 
+from crowdnav.envs.observation import ROBOT
+
 
 class RobotPolicy(Protocol):
     """Maps a batch of observations (leading axis E, see `crowdnav.envs.observation`) to
-    kinematics actions (E, 2): (vx, vy) for holonomic robots, (speed, rotation) for unicycles."""
+    kinematics actions (E, 2): (vx, vy) for holonomic robots, (speed, rotation) for unicycles.
+
+    A policy whose `privileged` attribute is true reads the humans' next velocities, which an env
+    made with `privileged=True` adds to the observation."""
 
     def act(self, obs: dict[str, np.ndarray]) -> np.ndarray:
         ...
@@ -28,5 +33,4 @@ def velocity_to_action(velocity: np.ndarray, heading: np.ndarray, kinematics: st
 def robot_fields(obs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     """Named columns of the batched robot observation."""
     r = obs["robot"]
-    return {"position": r[:, 0:2], "velocity": r[:, 2:4], "radius": r[:, 4], "goal": r[:, 5:7],
-            "v_pref": r[:, 7], "heading": r[:, 8]}
+    return {name: r[:, column] for name, column in ROBOT._asdict().items()}

@@ -42,7 +42,7 @@ def load_model(path: str | Path, policy: str | None = None) -> tuple[nn.Module, 
     if path.is_dir():
         path = path / MODEL_FILE
     try:
-        data = torch.load(path, map_location="cpu", weights_only=False)
+        data = torch.load(path, map_location="cpu", weights_only=True)  # a model file never runs code
     except FileNotFoundError:
         raise ModelFileError(f"no model at {path}") from None
     except Exception as err:  # torch raises many kinds for a corrupt file

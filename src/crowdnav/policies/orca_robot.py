@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from crowdnav.envs.observation import HUMAN
 from crowdnav.policies.base import robot_fields, velocity_to_action
 from crowdnav.sim.humans.base import preferred_velocity
 from crowdnav.sim.humans.orca import ORCAParams
@@ -49,10 +50,10 @@ class ORCARobot:
         humans, mask = obs["humans"], obs["human_mask"].astype(bool)
         num_envs = humans.shape[0]
         inflate = self.params.radius_margin + self.safety_space
-        position = np.concatenate([robot["position"][:, None], humans[..., 0:2]], axis=1)
-        velocity = np.concatenate([robot["velocity"][:, None], humans[..., 2:4]], axis=1)
-        radius = np.concatenate([robot["radius"][:, None], humans[..., 4]], axis=1) + inflate
-        max_speed = np.concatenate([robot["v_pref"][:, None], np.ones_like(humans[..., 4])], axis=1)
+        position = np.concatenate([robot["position"][:, None], humans[..., HUMAN.position]], axis=1)
+        velocity = np.concatenate([robot["velocity"][:, None], humans[..., HUMAN.velocity]], axis=1)
+        radius = np.concatenate([robot["radius"][:, None], humans[..., HUMAN.radius]], axis=1) + inflate
+        max_speed = np.concatenate([robot["v_pref"][:, None], np.ones_like(humans[..., HUMAN.radius])], axis=1)
         pref = np.zeros_like(position)
         pref[:, 0] = preferred_velocity(robot["position"], robot["goal"], robot["v_pref"])
         compute = np.zeros(position.shape[:2], dtype=np.bool_)

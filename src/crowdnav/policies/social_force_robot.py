@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from crowdnav.envs.observation import HUMAN
 from crowdnav.policies.base import robot_fields, velocity_to_action
 from crowdnav.sim.config import SocialForceConfig
 from crowdnav.sim.humans.social_force import run_social_force
@@ -27,8 +28,8 @@ class SocialForceRobot:
         robot = robot_fields(obs)
         humans, mask = obs["humans"], obs["human_mask"].astype(bool)
         e, n = mask.shape
-        position = np.concatenate([robot["position"][:, None], humans[..., 0:2]], axis=1)
-        velocity = np.concatenate([robot["velocity"][:, None], humans[..., 2:4]], axis=1)
+        position = np.concatenate([robot["position"][:, None], humans[..., HUMAN.position]], axis=1)
+        velocity = np.concatenate([robot["velocity"][:, None], humans[..., HUMAN.velocity]], axis=1)
         goal = position.copy()
         goal[:, 0] = robot["goal"]
         v_pref = np.concatenate([robot["v_pref"][:, None], np.ones((e, n))], axis=1)

@@ -5,9 +5,9 @@ is applied, so their next state is the same for every candidate action: one pred
 serves all 81 lookaheads.
 
 - `ConstantVelocity`: each human keeps its current velocity (needs only the observation).
-- `SimulatorStep`: the humans' true next step, asked of the simulator the robot acts in. This is
-  CrowdNav's `query_env = true`, the setting of the published results: privileged, since a real
-  robot cannot query how people will move.
+- `SimulatorStep`: the humans' true next step, read from the privileged observation key that an
+  env made with `privileged=True` publishes. This is CrowdNav's `query_env = true`, the setting of
+  the published results: privileged, since a real robot cannot know how people will move.
 """
 
 from __future__ import annotations
@@ -16,12 +16,14 @@ from typing import Literal, Protocol
 
 import numpy as np
 
-from crowdnav.sim.simulator import CrowdSimulator
+from crowdnav.envs.observation import HUMAN, PRIVILEGED_KEY
 
 TransitionName = Literal["simulator", "constant_velocity"]
 
 
 class TransitionModel(Protocol):
+    privileged: bool  # needs the env's privileged observation
+
     def next_humans(self, obs: dict[str, np.ndarray], time_step: float) -> np.ndarray:
         """The observed humans (E, N, 5: px, py, vx, vy, radius) one step later."""
         ...
@@ -29,48 +31,36 @@ class TransitionModel(Protocol):
 
 class ConstantVelocity:
     name: TransitionName = "constant_velocity"
+    privileged = False
 
     def next_humans(self, obs: dict[str, np.ndarray], time_step: float) -> np.ndarray:
         humans = obs["humans"].copy()
-        humans[..., 0:2] += humans[..., 2:4] * time_step
+        humans[..., HUMAN.position] += humans[..., HUMAN.velocity] * time_step
         return humans
 
 
 class SimulatorStep:
-    """The humans' next step from the human model of an attached `CrowdSimulator`.
-
-    `crowdnav.envs.rollout` attaches the simulator of each batch; with a Gymnasium env, call
-    `planner.attach(env.unwrapped.sim)` after making it.
-    """
+    """The humans' next step as the simulator will take it (`human_next_velocity` in the observation)."""
 
     name: TransitionName = "simulator"
-
-    def __init__(self) -> None:
-        self.simulator: CrowdSimulator | None = None
-
-    def attach(self, simulator: CrowdSimulator) -> None:
-        self.simulator = simulator
+    privileged = True
 
     def next_humans(self, obs: dict[str, np.ndarray], time_step: float) -> np.ndarray:
-        sim = self.simulator
-        if sim is None:
-            raise RuntimeError("the simulator lookahead needs the simulator the robot acts in: call "
-                               "planner.attach(simulator) first (or use transition='constant_velocity')")
-        s = sim.state
-        if obs["humans"].shape[:2] != s.human_position.shape[:2] or not np.array_equal(
-                obs["humans"][..., 0:2], np.where(s.human_active[..., None], s.human_position, 0.0)):
-            raise RuntimeError("the observation does not come from the attached simulator's current state")
-        velocity = sim.human_model.velocities(s, time_step, np.ones(sim.num_envs, dtype=bool))
-        velocity = velocity * s.human_active[..., None]
+        if PRIVILEGED_KEY not in obs:
+            raise ValueError(f"the simulator lookahead reads {PRIVILEGED_KEY!r} from the observation: make the env "
+                             "with privileged=True (or use transition='constant_velocity')")
+        velocity = obs[PRIVILEGED_KEY]
         humans = obs["humans"].copy()
-        humans[..., 0:2] += velocity * time_step
-        humans[..., 2:4] = velocity
+        humans[..., HUMAN.position] += velocity * time_step
+        humans[..., HUMAN.velocity] = velocity
         return humans
 
 
-def make_transition(name: TransitionName) -> ConstantVelocity | SimulatorStep:
-    if name == "simulator":
-        return SimulatorStep()
-    if name == "constant_velocity":
-        return ConstantVelocity()
-    raise ValueError(f"unknown transition {name!r}; choose 'simulator' or 'constant_velocity'")
+TRANSITIONS: dict[str, type[ConstantVelocity] | type[SimulatorStep]] = {
+    "simulator": SimulatorStep, "constant_velocity": ConstantVelocity}
+
+
+def make_transition(name: TransitionName) -> TransitionModel:
+    if name not in TRANSITIONS:
+        raise ValueError(f"unknown transition {name!r}; choose one of {sorted(TRANSITIONS)}")
+    return TRANSITIONS[name]()

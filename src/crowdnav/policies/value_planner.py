@@ -3,8 +3,9 @@
 For every env and every candidate action at once: propagate the robot by the action and the
 humans by a transition model (the simulator's true step, as CrowdNav's query_env, or constant
 velocity), score reward(s, a) + gamma^(dt * v_pref) * V(s'), and take the best (or, with
-probability epsilon, a random action). The reward is the environment's own `CrowdNavReward` on the
-same along-step gap rule with the humans' pre-step velocities, so it is exact either way.
+probability epsilon, a random action). Each candidate's reward comes from the env's own step
+context, termination rule and reward function (`crowdnav.sim`), with the humans' pre-step
+velocities, so it is exactly what the env would pay.
 """
 
 from __future__ import annotations
@@ -16,13 +17,13 @@ import torch
 from torch import nn
 
 from crowdnav.envs.actions import holonomic_lattice
+from crowdnav.envs.observation import HUMAN, ROBOT
 from crowdnav.policies.base import robot_fields
 from crowdnav.policies.features import joint_features
 from crowdnav.policies.transition import TransitionModel, TransitionName, make_transition
-from crowdnav.sim.collision import step_gaps
-from crowdnav.sim.outcome import COLLISION, RUNNING, SUCCESS
-from crowdnav.sim.reward import CrowdNavReward
-from crowdnav.sim.simulator import CrowdSimulator
+from crowdnav.sim.rewards import RewardFn
+from crowdnav.sim.step_context import step_context
+from crowdnav.sim.termination import Termination
 
 
 class Lookahead(NamedTuple):
@@ -47,38 +48,33 @@ class ValuePlanner:
 
     Args:
         network: value network (CADRL, LSTMRL, SARL, LMSARL).
-        time_step: seconds. gamma: discount per second at v_pref. reward_fn: the env's reward.
+        time_step: seconds. gamma: discount per second at v_pref. reward_fn, termination: the env's.
         v_pref: the robot's preferred speed (m/s), which scales the lattice.
         epsilon: probability of a uniformly random action (training exploration).
         rng: generator for exploration.
         transition: how the humans' next state is predicted (see `crowdnav.policies.transition`);
-            "simulator" needs `attach(simulator)` before acting.
+            "simulator" reads the privileged observation (`privileged` is then true).
     """
 
-    def __init__(self, network: nn.Module, time_step: float, gamma: float, reward_fn: CrowdNavReward,
-                 v_pref: float = 1.0, epsilon: float = 0.0, rng: np.random.Generator | None = None,
-                 transition: TransitionName = "constant_velocity") -> None:
+    def __init__(self, network: nn.Module, time_step: float, gamma: float, reward_fn: RewardFn,
+                 termination: Termination, v_pref: float = 1.0, epsilon: float = 0.0,
+                 rng: np.random.Generator | None = None, transition: TransitionName = "constant_velocity") -> None:
         self.network = network
         self.transition: TransitionModel = make_transition(transition)
         self.time_step = time_step
         self.gamma = gamma
         self.reward_fn = reward_fn
+        self.termination = termination
         self.actions = holonomic_lattice(v_pref)
         self.epsilon = epsilon
         self.rng = rng or np.random.default_rng(0)
 
-    def attach(self, simulator: CrowdSimulator) -> None:
-        """Act in `simulator` (needed by the simulator transition, harmless otherwise)."""
-        if hasattr(self.transition, "attach"):
-            self.transition.attach(simulator)
+    @property
+    def privileged(self) -> bool:
+        return self.transition.privileged
 
-    def lookahead(self, obs: dict[str, np.ndarray], with_attention: bool = False,
-                  next_humans: np.ndarray | None = None) -> Lookahead:
-        """Scores of every action in every env; `with_attention` also weighs the current humans.
-
-        `next_humans` (E, N, 5), when given, replaces the transition model's prediction (e.g. the
-        next frame of a recorded episode).
-        """
+    def lookahead(self, obs: dict[str, np.ndarray], with_attention: bool = False) -> Lookahead:
+        """Scores of every action in every env; `with_attention` also weighs the current humans."""
         robot = robot_fields(obs)
         humans, mask = obs["humans"], obs["human_mask"].astype(bool)
         e, n = mask.shape
@@ -86,24 +82,23 @@ class ValuePlanner:
         dt = self.time_step
         velocity = self.actions[None].repeat(e, axis=0)  # (E, A, 2)
 
-        # Reward of every action: the env's gap rule with the humans' current velocities.
-        gaps = np.empty((e * a, n))
-        human_pos = np.repeat(humans[..., 0:2], a, axis=0)
-        human_vel = np.repeat(humans[..., 2:4], a, axis=0)
-        step_gaps(np.repeat(robot["position"], a, axis=0), velocity.reshape(-1, 2), np.repeat(robot["radius"], a),
-                  human_pos, human_vel, np.repeat(humans[..., 4], a, axis=0), np.repeat(mask, a, axis=0), dt, gaps)
-        min_gap = gaps.min(axis=1) if n else np.full(e * a, np.inf)
-        end = robot["position"][:, None] + velocity * dt  # (E, A, 2)
-        reached = (np.hypot(*(end - robot["goal"][:, None]).transpose(2, 0, 1)) < robot["radius"][:, None]).reshape(-1)
-        outcome = np.where(min_gap < 0, COLLISION, np.where(reached, SUCCESS, RUNNING))
-        rewards, _ = self.reward_fn(outcome, min_gap, dt)
+        # Reward of every action: the env's step rules with the humans' current velocities.
+        def rows(x: np.ndarray) -> np.ndarray:  # (E, ...) -> (E * A, ...), one row per candidate
+            return np.repeat(x, a, axis=0)
+
+        group = obs.get("human_group", np.full(mask.shape, -1))
+        ctx = step_context(dt, rows(robot["position"]), velocity.reshape(-1, 2), rows(robot["radius"]),
+                           rows(robot["goal"]), rows(humans[..., HUMAN.position]), rows(humans[..., HUMAN.velocity]),
+                           rows(humans[..., HUMAN.radius]), rows(mask), rows(group),
+                           np.zeros(e * a), None)
+        rewards, _ = self.reward_fn(ctx, self.termination(ctx))
+        end = ctx.robot_next_position.reshape(e, a, 2)
 
         # Next joint states, all actions of all envs in one forward pass.
         next_robot = np.repeat(obs["robot"], a, axis=0).copy()
-        next_robot[:, 0:2] = end.reshape(-1, 2)
-        next_robot[:, 2:4] = velocity.reshape(-1, 2)
-        if next_humans is None:
-            next_humans = self.transition.next_humans(obs, dt)
+        next_robot[:, ROBOT.position] = end.reshape(-1, 2)
+        next_robot[:, ROBOT.velocity] = velocity.reshape(-1, 2)
+        next_humans = self.transition.next_humans(obs, dt)
         attention = None
         with torch.inference_mode():
             values = evaluate_states(self.network, next_robot, next_humans, mask, robots_per_crowd=a)["value"]

@@ -6,16 +6,20 @@ Unknown keys and bad values raise `pydantic.ValidationError` naming the field; p
 
 from __future__ import annotations
 
-from typing import Annotated, Literal, Union
+from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, PositiveInt
+from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, PositiveInt, SerializeAsAny, field_validator
+
+from crowdnav.sim.registry import ComponentConfig
+from crowdnav.sim.rewards import REWARDS, CrowdNavRewardConfig
+from crowdnav.sim.termination import TERMINATIONS, CrowdNavTerminationConfig
 
 
 class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
 
-class ORCAConfig(_Strict):
+class ORCAConfig(ComponentConfig):
     """ORCA humans (RVO2 parameters; distances in metres, horizons in seconds)."""
 
     type: Literal["orca"] = "orca"
@@ -26,7 +30,7 @@ class ORCAConfig(_Strict):
     radius_margin: float = Field(0.01, ge=0.0)
 
 
-class SocialForceConfig(_Strict):
+class SocialForceConfig(ComponentConfig):
     """Social force (Helbing & Molnár 1995) with walking groups (Moussaïd et al. 2010).
 
     Forces in m/s² per unit mass; distances in metres; times in seconds.
@@ -50,27 +54,25 @@ class SocialForceConfig(_Strict):
     group_vision_half_angle: float = Field(90.0, gt=0.0, le=180.0)  # degrees
 
 
-class LinearConfig(_Strict):
+class LinearConfig(ComponentConfig):
     """Humans keep walking at v_pref straight toward their goals, ignoring everyone."""
 
     type: Literal["linear"] = "linear"
 
 
-class StaticConfig(_Strict):
+class StaticConfig(ComponentConfig):
     """Humans stand still."""
 
     type: Literal["static"] = "static"
 
 
-HumanModelConfig = Annotated[
-    Union[ORCAConfig, SocialForceConfig, LinearConfig, StaticConfig], Field(discriminator="type")
-]
+HumanModelConfig = ComponentConfig  # a section registered in crowdnav.sim.humans.HUMAN_MODELS
 
 
 class ScenarioConfig(_Strict):
     """Which episodes are drawn. Sizes in metres, speeds in m/s."""
 
-    name: Literal["circle_crossing", "square_crossing", "mixed", "group_crossing", "corridor"] = "circle_crossing"
+    name: str = "circle_crossing"  # a scenario registered in crowdnav.sim.scenarios.SCENARIOS
     num_humans: int = Field(5, ge=0)
     circle_radius: PositiveFloat = 4.0
     square_width: PositiveFloat = 10.0
@@ -82,19 +84,26 @@ class ScenarioConfig(_Strict):
     corridor_length: PositiveFloat = 14.0
     corridor_width: PositiveFloat = 4.0
 
+    @field_validator("name")
+    @classmethod
+    def _registered(cls, name: str) -> str:
+        from crowdnav.sim.scenarios import SCENARIOS  # late: scenarios import this module
+
+        return SCENARIOS.check(name)
+
 
 class RobotConfig(_Strict):
     radius: PositiveFloat = 0.3
     v_pref: PositiveFloat = 1.0
     visible: bool = False  # do humans react to the robot
-    kinematics: Literal["holonomic", "unicycle"] = "holonomic"
+    kinematics: str = "holonomic"  # registered in crowdnav.sim.kinematics.KINEMATICS
 
+    @field_validator("kinematics")
+    @classmethod
+    def _registered(cls, name: str) -> str:
+        from crowdnav.sim.kinematics import KINEMATICS
 
-class RewardConfig(_Strict):
-    success: float = 1.0
-    collision: float = -0.25
-    discomfort_dist: float = Field(0.2, ge=0.0)
-    discomfort_factor: float = Field(0.5, ge=0.0)
+        return KINEMATICS.check(name)
 
 
 class SplitConfig(_Strict):
@@ -111,8 +120,27 @@ class SimConfig(_Strict):
     time_limit: PositiveFloat | None = 24.0  # exact: an episode lasts at most this long
     gamma: float = Field(0.9, gt=0.0, le=1.0)  # discount per second at v_pref, gamma ** (dt * v_pref)
     scenario: ScenarioConfig = ScenarioConfig()
-    human_model: HumanModelConfig = ORCAConfig()
+    human_model: SerializeAsAny[HumanModelConfig] = ORCAConfig()
     robot: RobotConfig = RobotConfig()
-    reward: RewardConfig = RewardConfig()
+    reward: SerializeAsAny[ComponentConfig] = CrowdNavRewardConfig()
+    termination: SerializeAsAny[ComponentConfig] = CrowdNavTerminationConfig()
+    discomfort_dist: float = Field(0.2, ge=0.0)  # metres: the metrics' "in danger" gap (CrowdNav's 0.2 m)
     splits: SplitConfig = SplitConfig()
     humans_regoal: bool = False  # a human who reaches its goal is given a new one
+
+    @field_validator("human_model", mode="before")
+    @classmethod
+    def _human_model(cls, value: Any) -> ComponentConfig:
+        from crowdnav.sim.humans import HUMAN_MODELS  # late: human models import this module
+
+        return HUMAN_MODELS.parse(value)
+
+    @field_validator("reward", mode="before")
+    @classmethod
+    def _reward(cls, value: Any) -> ComponentConfig:
+        return REWARDS.parse(value, default="crowdnav")
+
+    @field_validator("termination", mode="before")
+    @classmethod
+    def _termination(cls, value: Any) -> ComponentConfig:
+        return TERMINATIONS.parse(value, default="crowdnav")

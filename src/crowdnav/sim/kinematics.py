@@ -6,6 +6,8 @@ from typing import Protocol
 
 import numpy as np
 
+from crowdnav.sim.registry import Registry
+
 
 class Kinematics(Protocol):
     def apply(self, action: np.ndarray, heading: np.ndarray, v_pref: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -35,9 +37,6 @@ class Unicycle:
         return velocity, new_heading
 
 
-def make_kinematics(name: str) -> Kinematics:
-    """'holonomic' or 'unicycle'."""
-    kinds = {"holonomic": Holonomic, "unicycle": Unicycle}
-    if name not in kinds:
-        raise ValueError(f"unknown kinematics {name!r}; choose one of {sorted(kinds)}")
-    return kinds[name]()
+KINEMATICS: Registry[Kinematics] = Registry("kinematics")
+KINEMATICS.register("holonomic")(Holonomic)
+KINEMATICS.register("unicycle")(Unicycle)

@@ -6,13 +6,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from crowdnav.sim.outcome import Outcome
+from crowdnav.sim.outcome import COLLISION, SUCCESS
 from crowdnav.sim.record import EpisodeRecord
 
 
 @dataclass(frozen=True)
 class EpisodeMetrics:
-    outcome: Outcome
+    outcome: str  # name of the final outcome
     time: float  # seconds the episode lasted
     discounted_return: float  # sum_t gamma^(t * dt * v_pref) r_t, as CrowdNav
     steps: int
@@ -26,7 +26,7 @@ def episode_metrics(record: EpisodeRecord, gamma: float, discomfort_dist: float)
     t = np.arange(record.steps)
     discount = gamma ** (t * record.time_step * record.robot_v_pref)
     ends = record.step_outcome
-    close = (record.min_gap < discomfort_dist) & (ends != Outcome.COLLISION) & (ends != Outcome.SUCCESS)
+    close = (record.min_gap < discomfort_dist) & (ends != COLLISION) & (ends != SUCCESS)
     path = np.linalg.norm(np.diff(record.robot_position, axis=0), axis=1).sum()
     return EpisodeMetrics(
         outcome=record.outcome,

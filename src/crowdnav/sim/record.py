@@ -7,7 +7,6 @@ from pathlib import Path
 
 import numpy as np
 
-from crowdnav.sim.outcome import Outcome
 
 
 @dataclass(frozen=True)
@@ -20,7 +19,7 @@ class EpisodeRecord:
 
     seed: int
     time_step: float  # seconds
-    outcome: Outcome
+    outcome: str  # name of the final outcome (crowdnav.sim.outcome)
     robot_position: np.ndarray
     robot_velocity: np.ndarray
     robot_heading: np.ndarray
@@ -47,7 +46,7 @@ class EpisodeRecord:
     def to_arrays(self) -> dict[str, np.ndarray]:
         return {
             "seed": np.array(self.seed), "time_step": np.array(self.time_step),
-            "outcome": np.array(self.outcome.name.lower()),
+            "outcome": np.array(self.outcome),
             "robot_position": self.robot_position, "robot_velocity": self.robot_velocity,
             "robot_heading": self.robot_heading,
             "robot_goal": self.robot_goal, "robot_radius": np.array(self.robot_radius),
@@ -79,7 +78,7 @@ def load_record(path: str | Path) -> EpisodeRecord:
             raise ValueError(f"{path} is not an episode record: missing {missing}")
         return EpisodeRecord(
             seed=int(data["seed"]), time_step=float(data["time_step"]),
-            outcome=Outcome[str(data["outcome"]).upper()],
+            outcome=str(data["outcome"]),
             robot_position=data["robot_position"], robot_velocity=data["robot_velocity"],
             robot_heading=data["robot_heading"],
             robot_goal=data["robot_goal"], robot_radius=float(data["robot_radius"]),
@@ -89,18 +88,3 @@ def load_record(path: str | Path) -> EpisodeRecord:
             reward=data["reward"], min_gap=data["min_gap"], step_outcome=data["step_outcome"],
         )
 
-
-def observations(record: EpisodeRecord) -> dict[str, np.ndarray]:
-    """The observation (see `crowdnav.envs.observation`) before each of the T steps, batched (T, ...).
-
-    Walls are left out: the value networks do not see them.
-    """
-    t = record.steps
-    n = record.human_radius.shape[0]
-    robot = np.concatenate([
-        record.robot_position[:t], record.robot_velocity[:t], np.full((t, 1), record.robot_radius),
-        np.broadcast_to(record.robot_goal, (t, 2)), np.full((t, 1), record.robot_v_pref),
-        record.robot_heading[:t, None]], axis=1)
-    humans = np.concatenate([record.human_position[:t], record.human_velocity[:t],
-                             np.broadcast_to(record.human_radius, (t, n))[..., None]], axis=2)
-    return {"robot": robot, "humans": humans, "human_mask": np.ones((t, n), dtype=np.int8)}

@@ -2,43 +2,67 @@
 
 One step: humans choose velocities from the state at the start of the step (so they see the
 robot's previous motion, never the action being chosen); the robot's action becomes a velocity;
-the robot-human gap is measured along the straight relative motion of the step using each
-human's velocity from before the step (as CrowdNav does); then every agent moves, also on the
-step that ends the episode.
+the step's context (gaps along the straight relative motion, using each human's velocity from
+before the step, as CrowdNav does; goal distances; the clock) is computed once; the termination
+rule turns it into an outcome and the reward function into a reward; then every agent moves, also
+on the step that ends the episode.
+
+Because the humans decide before the robot acts, their next velocities are known between steps:
+`planned_human_velocity()` gives them (a lookahead planner's privileged view) and the next
+`step` uses exactly those.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import NamedTuple, Sequence
 
 import numpy as np
 
-from crowdnav.sim.collision import min_step_gap
 from crowdnav.sim.config import SimConfig
-from crowdnav.sim.humans import HumanModel, make_human_model
-from crowdnav.sim.kinematics import Kinematics, make_kinematics
-from crowdnav.sim.outcome import COLLISION, RUNNING, SUCCESS, TIMEOUT
-from crowdnav.sim.reward import CrowdNavReward
+from crowdnav.sim.humans import HUMAN_MODELS, HumanModel
+from crowdnav.sim.kinematics import KINEMATICS, Kinematics
+from crowdnav.sim.outcome import episode_end
+from crowdnav.sim.rewards import REWARDS, RewardFn
 from crowdnav.sim.scenarios import Scenario, make_scenario
 from crowdnav.sim.state import WorldState, empty_state, load_episode, rebuild_obstacles
-
-TIME_EPS = 1e-9  # seconds; float slack when comparing elapsed time with the limit
+from crowdnav.sim.step_context import StepContext, step_context
+from crowdnav.sim.termination import TERMINATIONS, Termination
 
 
 class StepResult(NamedTuple):
     """What one step did in each env. All arrays (E,)."""
 
     reward: np.ndarray
-    outcome: np.ndarray  # Outcome codes
-    terminated: np.ndarray  # success or collision
-    truncated: np.ndarray  # time limit
+    outcome: np.ndarray  # outcome codes (crowdnav.sim.outcome); frozen envs report running
+    terminated: np.ndarray  # an outcome that ends the episode other than by the clock
+    truncated: np.ndarray  # the time limit
     min_gap: np.ndarray  # metres, closest robot-human surface gap along the step
     reward_terms: dict[str, np.ndarray]
+    context: StepContext
 
 
-def make_reward(config: SimConfig) -> CrowdNavReward:
-    r = config.reward
-    return CrowdNavReward(r.success, r.collision, r.discomfort_dist, r.discomfort_factor)
+@dataclass(frozen=True)
+class Components:
+    """Components passed in from Python; each one left None is built from the config's registries."""
+
+    scenario: Scenario | None = None
+    human_model: HumanModel | None = None
+    kinematics: Kinematics | None = None
+    reward: RewardFn | None = None
+    termination: Termination | None = None
+
+
+def make_reward(config: SimConfig) -> RewardFn:
+    return REWARDS.build(config.reward)
+
+
+def make_termination(config: SimConfig) -> Termination:
+    return TERMINATIONS.build(config.termination)
+
+
+def make_human_model(config: SimConfig) -> HumanModel:
+    return HUMAN_MODELS.build(config.human_model)
 
 
 class CrowdSimulator:
@@ -47,23 +71,25 @@ class CrowdSimulator:
     Args:
         config: the simulation setting.
         num_envs: E.
-        scenario, human_model, kinematics, reward_fn: defaults built from `config`.
+        components: overrides of the components the config names.
     """
 
-    def __init__(self, config: SimConfig, num_envs: int = 1, scenario: Scenario | None = None,
-                 human_model: HumanModel | None = None, kinematics: Kinematics | None = None,
-                 reward_fn: CrowdNavReward | None = None) -> None:
+    def __init__(self, config: SimConfig, num_envs: int = 1, components: Components | None = None) -> None:
         if num_envs < 1:
             raise ValueError(f"num_envs must be at least 1, got {num_envs}")
+        c = components or Components()
         self.config = config
         self.num_envs = num_envs
-        self.scenario = scenario or make_scenario(config.scenario, config.robot)
-        self.human_model = human_model or make_human_model(config.human_model)
-        self.kinematics = kinematics or make_kinematics(config.robot.kinematics)
-        self.reward_fn = reward_fn or make_reward(config)
+        self.scenario = c.scenario or make_scenario(config.scenario, config.robot)
+        self.human_model = c.human_model or make_human_model(config)
+        self.kinematics = c.kinematics or KINEMATICS.build(config.robot.kinematics)
+        self.reward_fn = c.reward or make_reward(config)
+        self.termination = c.termination or make_termination(config)
         self.time_step = config.time_step
         self.state: WorldState = empty_state(num_envs, self.scenario.max_humans, self.scenario.max_walls)
         self.rngs = [np.random.default_rng(0) for _ in range(num_envs)]
+        self._planned = np.zeros_like(self.state.human_velocity)  # humans' velocities for the next step
+        self._stale = np.ones(num_envs, dtype=bool)  # envs whose _planned is out of date
 
     def reset(self, seeds: Sequence[int], env_ids: Sequence[int] | None = None) -> None:
         """Start a new episode in each of `env_ids` (all envs by default), drawn from its seed."""
@@ -79,6 +105,20 @@ class CrowdSimulator:
             load_episode(self.state, env, start, self.config.robot.visible)
         if walled:
             rebuild_obstacles(self.state, walled)
+        self._stale[env_ids] = True
+
+    def planned_human_velocity(self, envs: np.ndarray | None = None) -> np.ndarray:
+        """The velocities (E, N, 2) the humans take on the next step (zeros for padding), computed
+        once from the current state for the `envs` mask (all by default) and reused by `step`."""
+        envs = np.ones(self.num_envs, dtype=bool) if envs is None else envs
+        need = self._stale & envs
+        if need.all():
+            self._planned = self.human_model.velocities(self.state, self.time_step, need) * self.state.human_active[..., None]
+        elif need.any():
+            velocity = self.human_model.velocities(self.state, self.time_step, need)
+            self._planned[need] = velocity[need] * self.state.human_active[need][..., None]
+        self._stale &= ~need
+        return self._planned
 
     def step(self, action: np.ndarray, running: np.ndarray | None = None) -> StepResult:
         """Advance every env where `running` (E,) is set (all by default) by one time step.
@@ -92,23 +132,15 @@ class CrowdSimulator:
         if not np.isfinite(action[running]).all():
             raise ValueError("robot action contains NaN or inf")
 
-        human_velocity = self.human_model.velocities(s, dt, running)
+        human_velocity = self.planned_human_velocity(running)
         robot_velocity, robot_heading = self.kinematics.apply(action, s.robot_heading, s.robot_v_pref)
-
-        min_gap = min_step_gap(s.robot_position, robot_velocity, s.robot_radius, s.human_position,
-                               s.human_velocity, s.human_radius, s.human_active, dt)
-        end_position = s.robot_position + robot_velocity * dt
-        reached = np.hypot(*(end_position - s.robot_goal).T) < s.robot_radius
-        out_of_time = np.zeros(self.num_envs, dtype=bool)
-        if self.config.time_limit is not None:
-            out_of_time = s.time + dt >= self.config.time_limit - TIME_EPS
-
-        outcome = np.where(min_gap < 0, COLLISION, np.where(reached, SUCCESS, np.where(out_of_time, TIMEOUT, RUNNING)))
-        outcome = (outcome * running).astype(np.int8)  # frozen envs report RUNNING
-        reward, terms = self.reward_fn(outcome, min_gap, dt)
+        ctx = step_context(dt, s.robot_position, robot_velocity, s.robot_radius, s.robot_goal, s.human_position,
+                           s.human_velocity, s.human_radius, s.human_active, s.human_group, s.time + dt,
+                           self.config.time_limit)
+        outcome = (self.termination(ctx) * running).astype(np.int8)  # frozen envs report running
+        reward, terms = self.reward_fn(ctx, outcome)
         reward = reward * running
 
-        human_velocity *= s.human_active[..., None]
         if running.all():
             s.human_velocity[:] = human_velocity
             s.robot_velocity[:] = robot_velocity
@@ -123,10 +155,10 @@ class CrowdSimulator:
         s.time += step_time
         if self.config.humans_regoal:
             self._regoal(running)
+        self._stale |= running
 
-        terminated = (outcome == SUCCESS) | (outcome == COLLISION)
-        truncated = outcome == TIMEOUT
-        return StepResult(reward, outcome, terminated, truncated, min_gap, terms)
+        terminated, truncated = episode_end(outcome)
+        return StepResult(reward, outcome, terminated, truncated, ctx.min_gap, terms, ctx)
 
     def _regoal(self, running: np.ndarray) -> None:
         s = self.state

@@ -22,7 +22,8 @@ from torch import nn
 from tqdm.auto import tqdm
 
 import crowdnav
-from crowdnav.envs.rollout import run_batch, run_episodes
+from crowdnav.envs.observation import record_observations
+from crowdnav.envs.rollout import episode_steps, rollout_env, run_batch, run_episodes
 from crowdnav.policies.features import ROBOT_DIM, joint_features
 from crowdnav.policies.networks import make_network
 from crowdnav.policies import make_policy
@@ -30,10 +31,9 @@ from crowdnav.policies.value_planner import ValuePlanner, evaluate_states
 from crowdnav.presets import load_preset
 from crowdnav.sim.config import SimConfig
 from crowdnav.sim.metrics import episode_metrics
-from crowdnav.sim.outcome import Outcome
-from crowdnav.sim.record import EpisodeRecord, observations
+from crowdnav.sim.record import EpisodeRecord
 from crowdnav.sim.scenarios import make_scenario
-from crowdnav.sim.simulator import CrowdSimulator, make_reward
+from crowdnav.sim.simulator import Components, make_reward, make_termination
 from crowdnav.sim.splits import case_seed, random_train_seed
 from crowdnav.policies.model_files import MODEL_FILE, save_atomic, save_model
 from crowdnav.training.config import TrainConfig
@@ -54,12 +54,8 @@ def sim_configs(config: TrainConfig) -> tuple[SimConfig, SimConfig]:
     return load_preset(config.env_preset, overrides), val
 
 
-def max_steps(sim_config: SimConfig) -> int:
-    return math.ceil(sim_config.time_limit / sim_config.time_step - 1e-9)
-
-
 def record_features(network: nn.Module, record: EpisodeRecord) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    obs = observations(record)
+    obs = record_observations(record)
     mask = obs["human_mask"].astype(bool)
     robot, humans = joint_features(obs["robot"], obs["humans"], mask, network.local_map)
     return robot, humans, mask
@@ -67,7 +63,7 @@ def record_features(network: nn.Module, record: EpisodeRecord) -> tuple[np.ndarr
 
 def next_state_values(target: nn.Module, record: EpisodeRecord) -> np.ndarray:
     """Target network values of s_1 ... s_T of one episode (T,), the last one unused."""
-    obs = observations(record)
+    obs = record_observations(record)
     with torch.no_grad():
         values = evaluate_states(target, obs["robot"][1:], obs["humans"][1:], obs["human_mask"][1:].astype(bool))
     return np.append(values["value"].numpy().astype(np.float64), 0.0)
@@ -115,17 +111,26 @@ def sgd_step(network: nn.Module, optimizer: torch.optim.Optimizer, batch: Batch,
     return float(loss.item())
 
 
-def validate(network: nn.Module, config: SimConfig, episodes: int, lookahead: str) -> dict[str, float]:
+def make_planner(network: nn.Module, config: SimConfig, components: Components, lookahead: str,
+                 rng: np.random.Generator | None = None) -> ValuePlanner:
+    """The lookahead planner on `network`, scoring with the run's reward and termination."""
+    return ValuePlanner(network, config.time_step, config.gamma, components.reward or make_reward(config),
+                        components.termination or make_termination(config), config.robot.v_pref, rng=rng,
+                        transition=lookahead)
+
+
+def validate(network: nn.Module, config: SimConfig, episodes: int, lookahead: str,
+             components: Components | None = None) -> dict[str, float]:
     """Greedy lookahead on the first `episodes` validation cases."""
-    planner = ValuePlanner(network, config.time_step, config.gamma, make_reward(config), config.robot.v_pref,
-                           transition=lookahead)
+    components = components or Components()
+    planner = make_planner(network, config, components, lookahead)
     seeds = [case_seed(config.splits, "val", k) for k in range(episodes)]
-    records = run_episodes(config, lambda: planner, seeds, batch_size=episodes, progress=False)
-    metrics = [episode_metrics(r, config.gamma, config.reward.discomfort_dist) for r in records]
-    success = [m.time for m in metrics if m.outcome == Outcome.SUCCESS]
+    records = run_episodes(config, lambda: planner, seeds, batch_size=episodes, progress=False, components=components)
+    metrics = [episode_metrics(r, config.gamma, config.discomfort_dist) for r in records]
+    success = [m.time for m in metrics if m.outcome == "success"]
     return {
         "val_success": len(success) / len(metrics),
-        "val_collision": sum(m.outcome == Outcome.COLLISION for m in metrics) / len(metrics),
+        "val_collision": sum(m.outcome == "collision" for m in metrics) / len(metrics),
         "val_return": float(np.mean([m.discounted_return for m in metrics])),
         "val_time_to_goal": float(np.mean(success)) if success else float("nan"),
     }
@@ -134,16 +139,19 @@ def validate(network: nn.Module, config: SimConfig, episodes: int, lookahead: st
 class Run:
     """Everything a training run holds, saved whole in checkpoints."""
 
-    def __init__(self, config: TrainConfig) -> None:
+    def __init__(self, config: TrainConfig, components: Components | None = None) -> None:
         self.config = config
+        self.components = components or Components()
         self.train_sim, self.val_sim = sim_configs(config)
-        torch.manual_seed(config.seed)
         self.rng = np.random.default_rng(config.seed)
-        self.network = make_network(config.policy, **config.network_options())
+        with torch.random.fork_rng(devices=[]):  # seed the weights without touching the caller's torch RNG
+            torch.manual_seed(config.seed)
+            self.network = make_network(config.policy, **config.network_options())
         self.target = copy.deepcopy(self.network)
         probe = joint_features(np.zeros((1, 9)), np.zeros((1, 1, 5)), np.ones((1, 1), bool),
                                self.network.local_map)[1]
-        max_humans = make_scenario(self.train_sim.scenario, self.train_sim.robot).max_humans
+        scenario = self.components.scenario or make_scenario(self.train_sim.scenario, self.train_sim.robot)
+        max_humans = scenario.max_humans
         self.memory = ReplayMemory(config.capacity, max(max_humans, 1), ROBOT_DIM, probe.shape[-1],
                                    with_next_states=config.fresh_targets)
         self.optimizer = torch.optim.SGD(self.network.parameters(), lr=config.il_learning_rate, momentum=0.9)
@@ -152,7 +160,7 @@ class Run:
     def state_dict(self) -> dict[str, Any]:
         return {"network": self.network.state_dict(), "target": self.target.state_dict(),
                 "optimizer": self.optimizer.state_dict(), "memory": self.memory.state_dict(),
-                "rng": self.rng.bit_generator.state, "torch_rng": torch.get_rng_state(),
+                "rng": self.rng.bit_generator.state,
                 "phase": self.phase, "episodes": self.episodes, "best": self.best, "seconds": self.seconds,
                 "config": self.config.model_dump()}
 
@@ -172,7 +180,6 @@ class Run:
         self.optimizer.load_state_dict(state["optimizer"])
         self.memory.load_state_dict(state["memory"])
         self.rng.bit_generator.state = state["rng"]
-        torch.set_rng_state(state["torch_rng"])
         self.phase, self.episodes, self.best, self.seconds = (state[k] for k in ("phase", "episodes", "best", "seconds"))
 
     @property
@@ -192,9 +199,10 @@ def imitation_phase(run: Run, out: Path, run_log: RunLog, progress: bool) -> Non
     c, sim = run.config, run.train_sim
     demonstrator = make_policy("orca", sim, c.il_safety_space)
     seeds = [random_train_seed(run.rng, sim.splits) for _ in range(c.il_episodes)]
-    records = run_episodes(sim, lambda: demonstrator, seeds, batch_size=100, max_steps=max_steps(sim), progress=progress)
+    records = run_episodes(sim, lambda: demonstrator, seeds, batch_size=100, progress=progress,
+                           components=run.components)
     for record in records:
-        if record.outcome in (Outcome.SUCCESS, Outcome.COLLISION):  # CrowdNav skips timeouts
+        if record.outcome in ("success", "collision"):  # CrowdNav skips timeouts
             run.memory.push(episode_samples(run, record, imitation=True))
     loss = math.nan
     if run.memory.size:
@@ -207,7 +215,7 @@ def imitation_phase(run: Run, out: Path, run_log: RunLog, progress: bool) -> Non
     for group in run.optimizer.param_groups:
         group["lr"] = c.rl_learning_rate
     run.seconds += time.perf_counter() - start
-    row = {"phase": "il", "episodes": 0, "loss": loss, **validate(run.network, run.val_sim, c.val_episodes, c.lookahead)}
+    row = {"phase": "il", "episodes": 0, "loss": loss, **validate(run.network, run.val_sim, c.val_episodes, c.lookahead, run.components)}
     keep_best(run, out, row)
     run_log.append(row | {"seconds": round(run.seconds, 1)})
 
@@ -228,9 +236,8 @@ def crossed(before: int, after: int, every: int) -> bool:
 
 def rl_phase(run: Run, out: Path, run_log: RunLog, progress: bool, stop_after: int | None) -> None:
     c, sim = run.config, run.train_sim
-    simulator = CrowdSimulator(sim, c.envs)
-    planner = ValuePlanner(run.network, sim.time_step, sim.gamma, make_reward(sim), sim.robot.v_pref, rng=run.rng,
-                           transition=c.lookahead)
+    planner = make_planner(run.network, sim, run.components, c.lookahead, rng=run.rng)
+    env = rollout_env(sim, c.envs, planner, run.components)
     bar = tqdm(total=c.rl_episodes, initial=run.episodes, desc="RL episodes", disable=not progress)
     losses: list[float] = []
     while run.episodes < c.rl_episodes:
@@ -240,10 +247,10 @@ def rl_phase(run: Run, out: Path, run_log: RunLog, progress: bool, stop_after: i
         count = min(c.envs, c.rl_episodes - run.episodes)
         seeds = [random_train_seed(run.rng, sim.splits) for _ in range(c.envs)]
         run.network.eval()
-        records = run_batch(simulator, planner, seeds, max_steps(sim))[:count]
+        records = run_batch(env, planner, seeds, episode_steps(sim))[:count]
         run.network.train()
         for record in records:
-            if record.outcome in (Outcome.SUCCESS, Outcome.COLLISION):  # CrowdNav drops timeouts here too
+            if record.outcome in ("success", "collision"):  # CrowdNav drops timeouts here too
                 run.memory.push(episode_samples(run, record, imitation=False))
         if run.memory.size:
             losses += [sgd_step(run.network, run.optimizer, run.memory.sample(run.rng, c.batch_size), run.target)
@@ -255,7 +262,7 @@ def rl_phase(run: Run, out: Path, run_log: RunLog, progress: bool, stop_after: i
             run.target.load_state_dict(run.network.state_dict())
         if crossed(before, run.episodes, c.val_every_episodes) or run.episodes >= c.rl_episodes:
             row = {"phase": "rl", "episodes": run.episodes, "loss": float(np.mean(losses)) if losses else math.nan,
-                   "epsilon": planner.epsilon, **validate(run.network, run.val_sim, c.val_episodes, c.lookahead)}
+                   "epsilon": planner.epsilon, **validate(run.network, run.val_sim, c.val_episodes, c.lookahead, run.components)}
             losses = []
             keep_best(run, out, row)
             run_log.append(row | {"seconds": round(run.seconds, 1)})
@@ -268,7 +275,7 @@ def rl_phase(run: Run, out: Path, run_log: RunLog, progress: bool, stop_after: i
 
 
 def train(config: TrainConfig, out_dir: str | Path, resume: bool = False, progress: bool = True,
-          stop_after: int | None = None, tensorboard: bool = False) -> Path:
+          stop_after: int | None = None, tensorboard: bool = False, components: Components | None = None) -> Path:
     """Train a value network into `out_dir` (model.pt, checkpoint.pt, metrics.csv, train_config.yaml).
 
     Args:
@@ -277,13 +284,14 @@ def train(config: TrainConfig, out_dir: str | Path, resume: bool = False, progre
         stop_after: stop (after checkpointing) once this many RL episodes are done, as an
             interruption would; a later `resume=True` call continues the same run.
         tensorboard: also log the validation rows to `out_dir/tensorboard`.
+        components: simulator components passed from Python, used in every rollout and validation.
 
     Returns:
         The path of the best model.
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    run = Run(config)
+    run = Run(config, components)
     checkpoint = out / CHECKPOINT_FILE
     if resume and checkpoint.exists():
         run.load_state_dict(torch.load(checkpoint, map_location="cpu", weights_only=False))

@@ -6,15 +6,14 @@ import shutil
 from pathlib import Path
 
 import matplotlib
+import numpy as np
+from matplotlib import animation
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from matplotlib.patches import Circle
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib import animation  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.patches import Circle  # noqa: E402
-
-from crowdnav.sim.record import EpisodeRecord  # noqa: E402
-from crowdnav.viz.style import ROBOT_COLOR, draw_scene, human_colors  # noqa: E402
+from crowdnav.sim.record import EpisodeRecord
+from crowdnav.viz.style import ROBOT_COLOR, draw_scene, human_colors
 
 
 def find_ffmpeg() -> str | None:
@@ -44,7 +43,9 @@ def animate(record: EpisodeRecord, path: str | Path, fps: float | None = None,
     if path.suffix == ".mp4" and ffmpeg is None:
         path = path.with_suffix(".gif")
     fps = fps or 1.0 / record.time_step
-    fig, ax = plt.subplots(figsize=(6, 6))
+    fig = Figure(figsize=(6, 6))  # no pyplot: the caller's backend stays as it is
+    FigureCanvasAgg(fig)
+    ax = fig.subplots()
     draw_scene(ax, record)
     colors = human_colors(record)
     humans = [ax.add_patch(Circle(record.human_position[0, i], record.human_radius[i], color=c, alpha=0.8))
@@ -63,7 +64,7 @@ def animate(record: EpisodeRecord, path: str | Path, fps: float | None = None,
         dots = inset.scatter(actions[:, 0], actions[:, 1], c=action_scores[0], cmap="viridis", s=12)
         (chosen,) = inset.plot([], [], marker="o", markersize=9, markerfacecolor="none", color=ROBOT_COLOR)
     last = record.steps - 1
-    ax.set_title(f"episode {record.seed}: {record.outcome.name.lower()}")
+    ax.set_title(f"episode {record.seed}: {record.outcome}")
 
     def draw(t: int):
         k = min(t, last)  # the last frame shows the end state, annotated by the last decision
@@ -89,10 +90,9 @@ def animate(record: EpisodeRecord, path: str | Path, fps: float | None = None,
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.stem + ".tmp" + path.suffix)
     if path.suffix == ".mp4":
-        matplotlib.rcParams["animation.ffmpeg_path"] = ffmpeg
-        anim.save(tmp, writer=animation.FFMpegWriter(fps=fps))
+        with matplotlib.rc_context({"animation.ffmpeg_path": ffmpeg}):
+            anim.save(tmp, writer=animation.FFMpegWriter(fps=fps))
     else:
         anim.save(tmp, writer=animation.PillowWriter(fps=fps))
-    plt.close(fig)
     tmp.replace(path)
     return path

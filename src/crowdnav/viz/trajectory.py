@@ -4,20 +4,20 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from matplotlib.patches import Circle
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.patches import Circle  # noqa: E402
-
-from crowdnav.sim.record import EpisodeRecord  # noqa: E402
-from crowdnav.viz.style import ROBOT_COLOR, draw_scene, human_colors  # noqa: E402
+from crowdnav.sim.record import EpisodeRecord
+from crowdnav.viz.style import ROBOT_COLOR, draw_scene, human_colors
 
 
 def plot_trajectories(record: EpisodeRecord, path: str | Path, stamp_every: float = 2.0) -> Path:
     """Save a PNG of the episode; discs mark positions every `stamp_every` seconds, labelled with the time."""
     path = Path(path)
-    fig, ax = plt.subplots(figsize=(7, 7))
+    fig = Figure(figsize=(7, 7))  # no pyplot: the caller's backend stays as it is
+    FigureCanvasAgg(fig)
+    ax = fig.subplots()
     draw_scene(ax, record)
     every = max(1, round(stamp_every / record.time_step))
     stamps = range(0, record.robot_position.shape[0], every)
@@ -33,12 +33,11 @@ def plot_trajectories(record: EpisodeRecord, path: str | Path, stamp_every: floa
         ax.add_patch(Circle(robot[t], record.robot_radius, color=ROBOT_COLOR, alpha=0.35))
         ax.text(robot[t, 0], robot[t, 1], f"{t * record.time_step:.0f}s", fontsize=7, ha="center", va="center")
     ax.add_patch(Circle(robot[-1], record.robot_radius, color=ROBOT_COLOR, alpha=0.9))
-    if record.outcome.name == "COLLISION":
+    if record.outcome == "collision":
         ax.plot(*robot[-1], marker="x", markersize=14, color="black", linestyle="none", label="collision")
-    ax.set_title(f"episode {record.seed}: {record.outcome.name.lower()} after {record.duration:.2f} s")
+    ax.set_title(f"episode {record.seed}: {record.outcome} after {record.duration:.2f} s")
     ax.legend(loc="upper right")
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path

@@ -1,9 +1,9 @@
-"""Human motion models, built from their config by `make_human_model`."""
+"""Human motion models, registered by the `type` of their config section (`HUMAN_MODELS`)."""
 
 from __future__ import annotations
 
-from crowdnav.sim.config import HumanModelConfig, LinearConfig, ORCAConfig, SocialForceConfig, StaticConfig
-from crowdnav.sim.humans.base import HumanModel
+from crowdnav.sim.config import LinearConfig, ORCAConfig, SocialForceConfig, StaticConfig
+from crowdnav.sim.humans.base import HUMAN_MODELS, HumanModel
 from crowdnav.sim.humans.linear import LinearHumans, StaticHumans
 from crowdnav.sim.humans.orca import ORCAHumans, ORCAParams
 from crowdnav.sim.humans.social_force import SocialForceHumans
@@ -14,17 +14,10 @@ def orca_params(config: ORCAConfig) -> ORCAParams:
                       config.time_horizon_obst, config.radius_margin)
 
 
-def make_human_model(config: HumanModelConfig) -> HumanModel:
-    if isinstance(config, ORCAConfig):
-        return ORCAHumans(orca_params(config))
-    if isinstance(config, SocialForceConfig):
-        return SocialForceHumans(config)
-    if isinstance(config, LinearConfig):
-        return LinearHumans()
-    if isinstance(config, StaticConfig):
-        return StaticHumans()
-    raise TypeError(f"no human model for {config!r}")
+HUMAN_MODELS.register("orca", ORCAConfig)(lambda config: ORCAHumans(orca_params(config)))
+HUMAN_MODELS.register("social_force", SocialForceConfig)(SocialForceHumans)
+HUMAN_MODELS.register("linear", LinearConfig)(lambda config: LinearHumans())
+HUMAN_MODELS.register("static", StaticConfig)(lambda config: StaticHumans())
 
-
-__all__ = ["HumanModel", "make_human_model", "orca_params", "ORCAHumans", "SocialForceHumans",
-           "LinearHumans", "StaticHumans"]
+__all__ = ["HUMAN_MODELS", "HumanModel", "orca_params", "ORCAHumans", "SocialForceHumans", "LinearHumans",
+           "StaticHumans"]

@@ -6,6 +6,7 @@ from typing import Protocol
 
 import numpy as np
 
+from crowdnav.sim.registry import Registry
 from crowdnav.sim.state import WorldState
 
 
@@ -15,6 +16,9 @@ class HumanModel(Protocol):
     def velocities(self, state: WorldState, time_step: float, running: np.ndarray) -> np.ndarray:
         """New human velocities (E, N, 2) in m/s; envs where `running` (E,) is False may hold anything."""
         ...
+
+
+HUMAN_MODELS: Registry[HumanModel] = Registry("human model")
 
 
 def preferred_velocity(position: np.ndarray, goal: np.ndarray, v_pref: np.ndarray) -> np.ndarray:

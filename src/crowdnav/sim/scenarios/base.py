@@ -7,6 +7,7 @@ from typing import Callable, Protocol, TypeVar
 import numpy as np
 
 from crowdnav.sim.config import RobotConfig, ScenarioConfig
+from crowdnav.sim.registry import Registry
 from crowdnav.sim.state import EpisodeStart
 
 
@@ -25,6 +26,7 @@ class Scenario(Protocol):
         ...
 
 
+SCENARIOS: Registry[Scenario] = Registry("scenario")
 MAX_ATTEMPTS = 10_000
 T = TypeVar("T")
 

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, SerializeAsAny, ValidationError, field_validator
 
 from crowdnav.sim.config import HumanModelConfig, ORCAConfig, RobotConfig, ScenarioConfig, SimConfig
 from crowdnav.sim.state import EpisodeStart
@@ -43,10 +43,17 @@ class ScenarioFile(_Strict):
 
     time_step: PositiveFloat = 0.25
     time_limit: PositiveFloat | None = None
-    human_model: HumanModelConfig = ORCAConfig()
+    human_model: SerializeAsAny[HumanModelConfig] = ORCAConfig()
     humans: list[HumanSpec] = []
     robot: RobotSpec | None = None
     obstacles: list[tuple[float, float, float, float]] = []
+
+    @field_validator("human_model", mode="before")
+    @classmethod
+    def _human_model(cls, value: Any) -> HumanModelConfig:
+        from crowdnav.sim.humans import HUMAN_MODELS  # late: human models import the config module
+
+        return HUMAN_MODELS.parse(value)
 
     def sim_config(self) -> SimConfig:
         """The simulation setting this file implies (its scenario is replaced by `FixedScenario`)."""

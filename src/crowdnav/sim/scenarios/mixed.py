@@ -17,14 +17,22 @@ STATIC_SHARE = 0.2
 STATIC_AREA = (4.0, 8.0)  # width, height in metres
 
 
+CROWDNAV_HUMANS = 5  # the crowd size CrowdNav's distributions are written for
+
+
 class Mixed:
-    """With probability 0.2, 0-5 humans stand in a 4 x 8 m area; else 1-5 walk (2 circle, rest square)."""
+    """With probability 0.2, up to `num_humans` stand in a 4 x 8 m area; else up to `num_humans`
+    walk (2 circle crossers, the rest square crossers).
+
+    The counts follow CrowdNav's distributions over 0-5 (static) and 1-5 (walking) humans, scaled by
+    num_humans / 5 and rounded, so that the default 5 humans draw exactly CrowdNav's episodes.
+    """
 
     max_walls = 0
-    max_humans = 5
 
     def __init__(self, config: ScenarioConfig, robot: RobotConfig) -> None:
         self.config, self.robot = config, robot
+        self.max_humans = config.num_humans
 
     def sample(self, rng: np.random.Generator) -> EpisodeStart:
         r = self.config.circle_radius
@@ -32,6 +40,7 @@ class Mixed:
         static = rng.random() < STATIC_SHARE
         counts = STATIC_COUNTS if static else DYNAMIC_COUNTS
         num = int(rng.choice(list(counts), p=list(counts.values())))
+        num = round(num * self.config.num_humans / CROWDNAV_HUMANS)
         v_prefs = []
         for i in range(num):
             radius, v_pref = human_attributes(rng, self.config)

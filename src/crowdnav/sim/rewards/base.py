@@ -1,0 +1,19 @@
+"""The RewardFn protocol: one definition used by the environment and by lookahead planners."""
+
+from __future__ import annotations
+
+from typing import Protocol
+
+import numpy as np
+
+from crowdnav.sim.registry import Registry
+from crowdnav.sim.step_context import StepContext
+
+
+class RewardFn(Protocol):
+    def __call__(self, ctx: StepContext, outcome: np.ndarray) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+        """Reward (B,) of each step given its context and outcome codes (B,), and its named terms (B,)."""
+        ...
+
+
+REWARDS: Registry[RewardFn] = Registry("reward")

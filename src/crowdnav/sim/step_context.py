@@ -1,0 +1,50 @@
+"""What one step did, geometrically: computed once per step and read by rewards, terminations
+and metrics. A lookahead planner builds the same context for every candidate action, so that no
+rule is written twice.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from crowdnav.sim.collision import step_gaps
+
+
+class StepContext(NamedTuple):
+    """One step of B rows (envs, or envs x candidate actions). Metres, seconds, m/s."""
+
+    time_step: float
+    robot_position: np.ndarray  # (B, 2) before the step
+    robot_next_position: np.ndarray  # (B, 2) after it
+    robot_velocity: np.ndarray  # (B, 2) during it
+    robot_radius: np.ndarray  # (B,)
+    goal_distance: np.ndarray  # (B,) robot centre to goal, before
+    next_goal_distance: np.ndarray  # (B,) after
+    human_gap: np.ndarray  # (B, N) closest surface gap along the step, +inf for padding
+    human_active: np.ndarray  # (B, N) bool
+    human_group: np.ndarray  # (B, N) int, -1 for a lone walker
+    min_gap: np.ndarray  # (B,) smallest human_gap, +inf without humans
+    elapsed: np.ndarray  # (B,) episode time after the step
+    time_limit: float | None  # None: no clock (e.g. a planner's lookahead)
+
+
+def step_context(time_step: float, robot_position: np.ndarray, robot_velocity: np.ndarray, robot_radius: np.ndarray,
+                 robot_goal: np.ndarray, human_position: np.ndarray, human_velocity: np.ndarray,
+                 human_radius: np.ndarray, human_active: np.ndarray, human_group: np.ndarray,
+                 elapsed: np.ndarray, time_limit: float | None) -> StepContext:
+    """The context of a step of straight motion; humans move at `human_velocity`, their velocity
+    before the step (CrowdNav's collision check). Shapes as in `StepContext`."""
+    gaps = np.empty(human_radius.shape)
+    step_gaps(robot_position, robot_velocity, robot_radius, human_position, human_velocity, human_radius,
+              human_active, time_step, gaps)
+    min_gap = gaps.min(axis=1) if gaps.shape[1] else np.full(gaps.shape[0], np.inf)
+    next_position = robot_position + robot_velocity * time_step
+    return StepContext(
+        time_step=time_step, robot_position=robot_position, robot_next_position=next_position,
+        robot_velocity=robot_velocity, robot_radius=robot_radius,
+        goal_distance=np.hypot(*(robot_position - robot_goal).T),
+        next_goal_distance=np.hypot(*(next_position - robot_goal).T),
+        human_gap=gaps, human_active=human_active, human_group=human_group, min_gap=min_gap,
+        elapsed=elapsed, time_limit=time_limit)
