@@ -12,7 +12,7 @@ import numpy as np
 
 from common import best_time, machine, print_table
 from crowdnav.presets import load_preset
-from crowdnav.sim.humans import make_human_model
+from crowdnav.sim.simulator import make_human_model
 from crowdnav.sim.state import empty_state
 
 MODELS = {"orca": {"type": "orca"}, "social_force": {"type": "social_force"}, "linear": {"type": "linear"}}
@@ -39,7 +39,7 @@ def main() -> None:
     print(f"machine: {machine()}")
     rows = []
     for name, model_cfg in MODELS.items():
-        model = make_human_model(load_preset("crowdnav", {"human_model": model_cfg}).human_model)
+        model = make_human_model(load_preset("crowdnav", {"human_model": model_cfg}))
         for n in sizes:
             for e in batches:
                 if n * e > 64_000:

@@ -15,12 +15,12 @@ import numpy as np
 import torch
 
 from common import best_time, machine, print_table
-from crowdnav.envs.observation import observe
+from crowdnav.envs.vector_env import CrowdNavVectorEnv
 from crowdnav.policies.features import HUMAN_DIM, MAP_DIM
 from crowdnav.policies.networks import NETWORKS, make_network
 from crowdnav.policies.value_planner import ValuePlanner
 from crowdnav.presets import load_preset
-from crowdnav.sim.simulator import CrowdSimulator, make_reward
+from crowdnav.sim.simulator import make_reward, make_termination
 from crowdnav.training.config import load_train_config
 from crowdnav.training.replay import Batch, ReplayMemory
 from crowdnav.training.td_value import sgd_step, train
@@ -35,11 +35,12 @@ def main() -> None:
     args = parser.parse_args()
     print(f"machine: {machine()}, torch {torch.__version__}, {torch.get_num_threads()} threads")
     config = load_preset("crowdnav")
-    sim = CrowdSimulator(config, 1)
-    sim.reset([100])
+    # A privileged env: the simulator lookahead reads the humans' next velocities from the
+    # observation, which the env computes once per step (their cost is the env's, not the decision's).
+    env = CrowdNavVectorEnv(1, config=config, action_type="continuous", privileged=True)
+    obs, _ = env.reset(options={"episode_seeds": [100]})
     for _ in range(8):
-        sim.step(np.array([[0.0, 0.8]]))
-    obs = observe(sim.state)
+        obs, *_ = env.step(np.array([[0.0, 0.8]]))
     rng = np.random.default_rng(0)
     rows = []
     for name in NETWORKS:
@@ -47,8 +48,7 @@ def main() -> None:
         decisions = []
         for transition in ("simulator", "constant_velocity"):
             planner = ValuePlanner(network.eval(), config.time_step, config.gamma, make_reward(config),
-                                   transition=transition)
-            planner.attach(sim)
+                                   make_termination(config), transition=transition)
             decisions.append(best_time(lambda: planner.act(obs)))
         human_dim = HUMAN_DIM if network.local_map is None else HUMAN_DIM + MAP_DIM
         samples = Batch(rng.normal(size=(10_000, 6)).astype(np.float32),

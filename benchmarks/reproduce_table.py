@@ -55,7 +55,7 @@ def main() -> None:
                 break
             seeds = [case_seed(config.splits, "test", k) for k in range(args.episodes)]
             records = run_episodes(config, lambda: planner, seeds, progress=False)
-            s = summarize([episode_metrics(r, config.gamma, config.reward.discomfort_dist) for r in records])
+            s = summarize([episode_metrics(r, config.gamma, config.discomfort_dist) for r in records])
 
             def fmt(key: str) -> str:
                 e = s[key]

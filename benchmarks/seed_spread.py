@@ -34,7 +34,7 @@ def test_results(policy: str, run: Path, episodes: int) -> dict[str, float]:
     planner = make_policy(policy, config, model=run)
     seeds = [case_seed(config.splits, "test", k) for k in range(episodes)]
     records = run_episodes(config, lambda: planner, seeds, progress=False)
-    summary = summarize([episode_metrics(r, config.gamma, config.reward.discomfort_dist) for r in records])
+    summary = summarize([episode_metrics(r, config.gamma, config.discomfort_dist) for r in records])
     return {key: summary[key].value for key in METRICS}
 
 

@@ -205,3 +205,12 @@ def test_planner_annotations_cover_every_step():
     np.testing.assert_allclose(notes.attention.sum(axis=1), 1.0, rtol=1e-5)
     # Every recorded action is the one the planner scored best.
     np.testing.assert_allclose(notes.actions[notes.action_scores.argmax(axis=1)], record.robot_velocity[1:])
+
+
+def test_evaluate_mixed_with_ten_humans_plays_ten(tmp_path):
+    from crowdnav.cli.main import main
+    from crowdnav.sim.record import load_record
+
+    assert main(["evaluate", "--preset", "mixed", "--humans", "10", "--episodes", "30", "--out", str(tmp_path), "-q"]) == 0
+    counts = [load_record(p).human_radius.shape[0] for p in (tmp_path / "episodes").glob("*.npz")]
+    assert len(counts) == 30 and max(counts) == 10

@@ -35,7 +35,7 @@ def test_bad_value_names_the_field_and_allowed_values():
         load_preset("crowdnav", {"scenario.name": "zigzag"})
     with pytest.raises(ConfigError, match=r"time_step: Input should be greater than 0"):
         load_preset("crowdnav", {"time_step": -1})
-    with pytest.raises(ConfigError, match=r"human_model: .*unknown human model type 'boids'.*'linear', 'orca', 'social_force', 'static'"):
+    with pytest.raises(ConfigError, match=r"human_model: .*unknown human model type 'boids'; choose one of \[.*'linear', 'orca',.*'social_force', 'static'\]"):
         load_preset("crowdnav", {"human_model": {"type": "boids"}})
 
 
@@ -50,3 +50,18 @@ def test_too_many_groups_for_the_crowd_is_a_clear_error():
     c = load_preset("group_crossing", {"scenario.num_humans": 3, "scenario.num_groups": 2})
     with pytest.raises(ValueError, match="too few"):
         make_scenario(c.scenario, c.robot)
+
+
+def test_mixed_scenario_scales_crowdnavs_counts_to_num_humans():
+    import numpy as np
+
+    from crowdnav.sim.scenarios.mixed import DYNAMIC_COUNTS, STATIC_COUNTS
+
+    five, ten = (make_scenario(load_preset("mixed", {"scenario.num_humans": n}).scenario,
+                               load_preset("mixed").robot) for n in (5, 10))
+    assert (five.max_humans, ten.max_humans) == (5, 10)
+    counts5 = [five.sample(np.random.default_rng(s)).num_humans for s in range(300)]
+    counts10 = [ten.sample(np.random.default_rng(s)).num_humans for s in range(300)]
+    assert set(counts5) <= set(STATIC_COUNTS) | set(DYNAMIC_COUNTS)
+    # Same draws, twice the crowd: each episode of 10 holds twice the humans of its episode of 5.
+    assert counts10 == [2 * c for c in counts5] and max(counts10) == 10

@@ -25,6 +25,10 @@ class OutcomeKind:
 
 _KINDS: list[OutcomeKind] = []
 MAX_OUTCOMES = 127  # codes are int8
+# Lookup arrays indexed by code, rebuilt on registration (the env reads them every step).
+_NAMES = np.array([], dtype=str)
+_TERMINATES = np.array([], dtype=bool)
+_TRUNCATES = np.array([], dtype=bool)
 
 
 def register_outcome(name: str, *, ends_episode: bool = True, success: bool = False, truncation: bool = False) -> int:
@@ -37,6 +41,10 @@ def register_outcome(name: str, *, ends_episode: bool = True, success: bool = Fa
     if len(_KINDS) >= MAX_OUTCOMES:
         raise ValueError(f"at most {MAX_OUTCOMES} outcomes can be registered")
     _KINDS.append(OutcomeKind(len(_KINDS), name, ends_episode, success, truncation))
+    global _NAMES, _TERMINATES, _TRUNCATES
+    _NAMES = np.array([k.name for k in _KINDS])
+    _TERMINATES = np.array([k.ends_episode and not k.truncation for k in _KINDS])
+    _TRUNCATES = np.array([k.truncation for k in _KINDS])
     return len(_KINDS) - 1
 
 
@@ -63,14 +71,12 @@ def outcome_kind(name_or_code: str | int) -> OutcomeKind:
 
 def outcome_names(codes: np.ndarray) -> np.ndarray:
     """Names (same shape) of an array of outcome codes."""
-    return np.array([k.name for k in _KINDS])[codes]
+    return _NAMES[codes]
 
 
 def episode_end(codes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(terminated, truncated) boolean arrays for an array of outcome codes."""
-    ends = np.array([k.ends_episode and not k.truncation for k in _KINDS])
-    clock = np.array([k.truncation for k in _KINDS])
-    return ends[codes], clock[codes]
+    return _TERMINATES[codes], _TRUNCATES[codes]
 
 
 def terminal_outcomes() -> list[str]:
