@@ -67,7 +67,8 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
         write_csv_atomic(out / "episodes.csv", [
             {"seed": r.seed, "outcome": m.outcome, "time": m.time,
              "discounted_return": m.discounted_return, "discomfort_steps": m.discomfort_steps,
-             "steps": m.steps, "path_length": m.path_length, "min_gap": m.min_gap}
+             "steps": m.steps, "path_length": m.path_length, "min_gap": m.min_gap, "intrusions": m.intrusions,
+             "intrusion_steps": m.intrusion_steps, "human_speed": m.human_speed}
             for r, m in zip(records, metrics)])
         (out / "episodes").mkdir(parents=True, exist_ok=True)
         for r in records:

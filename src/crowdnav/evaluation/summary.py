@@ -67,6 +67,11 @@ def summarize(metrics: list[EpisodeMetrics]) -> dict[str, Estimate | int]:
         else Estimate(math.nan, math.nan, math.nan),
         "path_length": mean(np.array([m.path_length for m in metrics])[success]),
         "min_gap": mean(np.array([m.min_gap for m in metrics])),
+        # Episodes with any intrusion (strict settings end them there, relaxed ones go on).
+        "intrusion_rate": rate(sum(m.intrusions > 0 for m in metrics), n),
+        "intrusions_per_episode": mean(np.array([m.intrusions for m in metrics], dtype=float)),
+        "intrusion_step_fraction": rate(sum(m.intrusion_steps for m in metrics), steps),
+        "human_speed": mean(np.array([m.human_speed for m in metrics])),
     }
 
 
@@ -80,6 +85,10 @@ LABELS = {
     "discomfort_min_gap": "mean gap in discomfort (m)",
     "path_length": "path length (m, successes)",
     "min_gap": "min distance to humans (m)",
+    "intrusion_rate": "intrusion rate (any group space)",
+    "intrusions_per_episode": "groups intruded per episode",
+    "intrusion_step_fraction": "steps inside a group space",
+    "human_speed": "humans' mean speed (m/s)",
 }
 
 

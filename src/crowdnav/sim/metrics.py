@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from crowdnav.sim.groups import group_gaps, max_groups
 from crowdnav.sim.outcome import COLLISION, SUCCESS
 from crowdnav.sim.record import EpisodeRecord
 
@@ -20,6 +21,23 @@ class EpisodeMetrics:
     discomfort_gap_sum: float  # sum of those steps' gaps, metres
     path_length: float  # metres the robot travelled
     min_gap: float  # smallest robot-human surface gap of the episode, metres
+    intrusions: int  # groups whose space the robot's disc entered, each counted once
+    intrusion_steps: int  # steps that ended inside some group's space
+    human_speed: float  # mean speed of the humans over the episode's steps, m/s
+
+
+def step_group_gaps(record: EpisodeRecord) -> np.ndarray:
+    """(T, G) gap of the robot's disc to each group's space at the end of each step, as the step
+    context measures it (humans advanced at their pre-step velocity); G = 0 without groups."""
+    t, n = record.steps, record.human_radius.shape[0]
+    if t == 0 or not (record.human_group >= 0).any():
+        return np.zeros((t, 0))
+    humans = record.human_position[:t] + record.human_velocity[:t] * record.time_step
+    out = np.empty((t, max_groups(n)))
+    group_gaps(np.ascontiguousarray(record.robot_position[1 : t + 1]), np.full(t, record.robot_radius), humans,
+               np.broadcast_to(record.human_radius, (t, n)), np.broadcast_to(record.human_group, (t, n)),
+               np.ones((t, n), dtype=bool), out)
+    return out
 
 
 def episode_metrics(record: EpisodeRecord, gamma: float, discomfort_dist: float) -> EpisodeMetrics:
@@ -28,6 +46,8 @@ def episode_metrics(record: EpisodeRecord, gamma: float, discomfort_dist: float)
     ends = record.step_outcome
     close = (record.min_gap < discomfort_dist) & (ends != COLLISION) & (ends != SUCCESS)
     path = np.linalg.norm(np.diff(record.robot_position, axis=0), axis=1).sum()
+    inside = step_group_gaps(record) < 0  # (T, G)
+    speeds = np.hypot(*np.moveaxis(record.human_velocity[1:], -1, 0))  # velocities taken in the T steps
     return EpisodeMetrics(
         outcome=record.outcome,
         time=record.duration,
@@ -37,4 +57,7 @@ def episode_metrics(record: EpisodeRecord, gamma: float, discomfort_dist: float)
         discomfort_gap_sum=float(record.min_gap[close].sum()),
         path_length=float(path),
         min_gap=float(record.min_gap.min()) if record.steps else float("inf"),
+        intrusions=int(inside.any(axis=0).sum()),
+        intrusion_steps=int(inside.any(axis=1).sum()),
+        human_speed=float(speeds.mean()) if speeds.size else float("nan"),
     )

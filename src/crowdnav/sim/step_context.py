@@ -10,6 +10,7 @@ from typing import NamedTuple
 import numpy as np
 
 from crowdnav.sim.collision import step_gaps
+from crowdnav.sim.groups import group_gaps, max_groups
 
 
 class StepContext(NamedTuple):
@@ -26,6 +27,7 @@ class StepContext(NamedTuple):
     human_active: np.ndarray  # (B, N) bool
     human_group: np.ndarray  # (B, N) int, -1 for a lone walker
     min_gap: np.ndarray  # (B,) smallest human_gap, +inf without humans
+    group_gap: np.ndarray  # (B, G) the robot disc's gap to each group's space after the step (<0: inside), +inf unused
     elapsed: np.ndarray  # (B,) episode time after the step
     time_limit: float | None  # None: no clock (e.g. a planner's lookahead)
 
@@ -41,10 +43,17 @@ def step_context(time_step: float, robot_position: np.ndarray, robot_velocity: n
               human_active, time_step, gaps)
     min_gap = gaps.min(axis=1) if gaps.shape[1] else np.full(gaps.shape[0], np.inf)
     next_position = robot_position + robot_velocity * time_step
+    if (human_group >= 0).any():
+        # Where the step ends: the robot moved, the humans at their pre-step velocity (as for collisions).
+        groups = np.empty((human_group.shape[0], max_groups(human_group.shape[1])))
+        group_gaps(next_position, robot_radius, human_position + human_velocity * time_step, human_radius,
+                   human_group, human_active, groups)
+    else:
+        groups = np.empty((human_group.shape[0], 0))
     return StepContext(
         time_step=time_step, robot_position=robot_position, robot_next_position=next_position,
         robot_velocity=robot_velocity, robot_radius=robot_radius,
         goal_distance=np.hypot(*(robot_position - robot_goal).T),
         next_goal_distance=np.hypot(*(next_position - robot_goal).T),
-        human_gap=gaps, human_active=human_active, human_group=human_group, min_gap=min_gap,
+        human_gap=gaps, human_active=human_active, human_group=human_group, min_gap=min_gap, group_gap=groups,
         elapsed=elapsed, time_limit=time_limit)

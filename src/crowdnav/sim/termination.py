@@ -6,7 +6,7 @@ from typing import Literal, Protocol
 
 import numpy as np
 
-from crowdnav.sim.outcome import COLLISION, RUNNING, SUCCESS, TIMEOUT
+from crowdnav.sim.outcome import COLLISION, RUNNING, SUCCESS, TIMEOUT, register_outcome
 from crowdnav.sim.registry import ComponentConfig, Registry
 from crowdnav.sim.step_context import StepContext
 
@@ -50,3 +50,38 @@ class CrowdNavTermination:
 @TERMINATIONS.register("crowdnav", CrowdNavTerminationConfig)
 def _crowdnav(config: CrowdNavTerminationConfig) -> Termination:
     return CrowdNavTermination()
+
+
+INTRUSION = register_outcome("intrusion")  # the robot's disc entered a walking group's space
+
+
+class GroupTerminationConfig(ComponentConfig):
+    """CrowdNav's rules, plus what entering a group's space does: `end` (strict: the episode ends
+    as a failure, outcome intrusion) or `ignore` (relaxed: it is only measured)."""
+
+    type: Literal["groups"] = "groups"
+    intrusion: Literal["end", "ignore"] = "end"
+
+
+def intruding(ctx: StepContext) -> np.ndarray:
+    """(B,) the robot's disc overlaps some group's space at the end of the step."""
+    return (ctx.group_gap < 0).any(axis=1) if ctx.group_gap.shape[1] else np.zeros(ctx.min_gap.shape, dtype=bool)
+
+
+class GroupTermination:
+    """Collision first, then (strict) intrusion, then success, then the time limit."""
+
+    def __init__(self, strict: bool) -> None:
+        self.strict = strict
+        self.base = CrowdNavTermination()
+
+    def __call__(self, ctx: StepContext) -> np.ndarray:
+        outcome = self.base(ctx)
+        if self.strict:
+            outcome = np.where((outcome != COLLISION) & intruding(ctx), INTRUSION, outcome).astype(np.int8)
+        return outcome
+
+
+@TERMINATIONS.register("groups", GroupTerminationConfig)
+def _groups(config: GroupTerminationConfig) -> Termination:
+    return GroupTermination(config.intrusion == "end")

@@ -1,0 +1,152 @@
+"""Walking groups as geometry: each group's space and its reduced state.
+
+A group's space is the convex hull of its members' discs (two members: a capsule); a lone walker
+(group id -1) or a group of one has none. Columns of the per-group arrays are the groups of an
+env with at least two active members, in ascending group id; unused columns hold +inf gaps.
+
+The signed distance of a point p to a convex set K is max over unit u of (u . p - h_K(u)), with
+h_K the support function; for a hull of discs h(u) = max_k (u . c_k + r_k). That maximum of a
+minimum of sinusoids is reached either where one piece peaks (u along p - c_k) or where two pieces
+cross (u . (c_j - c_k) = r_k - r_j), so checking those directions gives the exact distance.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def _support_gap(px, py, ux, uy, cx, cy, r, m):
+    """min over members k of u . (p - c_k) - r_k."""
+    best = np.inf
+    for k in range(m):
+        value = ux * (px - cx[k]) + uy * (py - cy[k]) - r[k]
+        if value < best:
+            best = value
+    return best
+
+
+@njit(cache=True)
+def hull_signed_distance(px, py, cx, cy, r, m):
+    """Signed distance (metres, negative inside) from (px, py) to the hull of m discs."""
+    best = -np.inf
+    for k in range(m):
+        dx, dy = px - cx[k], py - cy[k]
+        norm = math.hypot(dx, dy)
+        if norm > 1e-12:
+            best = max(best, _support_gap(px, py, dx / norm, dy / norm, cx, cy, r, m))
+    for i in range(m):
+        for j in range(i + 1, m):
+            dx, dy = cx[j] - cx[i], cy[j] - cy[i]
+            norm = math.hypot(dx, dy)
+            if norm < 1e-12:
+                continue
+            along = (r[i] - r[j]) / norm
+            if abs(along) > 1.0:
+                continue  # one disc holds the other: no crossing
+            across = math.sqrt(1.0 - along * along)
+            ax, ay = dx / norm, dy / norm
+            for sign in (-1.0, 1.0):
+                ux, uy = along * ax - sign * across * ay, along * ay + sign * across * ax
+                best = max(best, _support_gap(px, py, ux, uy, cx, cy, r, m))
+    if best == -np.inf:  # the point is the centre of a lone disc
+        best = -r[0]
+    return best
+
+
+@njit(cache=True)
+def group_gaps(robot_position, robot_radius, human_position, human_radius, human_group, human_active, out):
+    """Gap (metres) between the robot's disc and each group's space; negative means the disc overlaps it.
+
+    Args:
+        robot_position: (B, 2); robot_radius: (B,).
+        human_position: (B, N, 2); human_radius, human_group, human_active: (B, N).
+        out: (B, G) written in place, +inf where a column holds no group.
+    """
+    b_rows, n = human_group.shape
+    cx, cy, r = np.empty(n), np.empty(n), np.empty(n)
+    for b in range(b_rows):
+        out[b, :] = np.inf
+        column = 0
+        last = -1
+        while column < out.shape[1]:
+            # The next group id above `last` among this row's active humans.
+            gid = -1
+            for i in range(n):
+                g = human_group[b, i]
+                if human_active[b, i] and g > last and (gid < 0 or g < gid):
+                    gid = g
+            if gid < 0:
+                break
+            last = gid
+            m = 0
+            for i in range(n):
+                if human_active[b, i] and human_group[b, i] == gid:
+                    cx[m], cy[m], r[m] = human_position[b, i, 0], human_position[b, i, 1], human_radius[b, i]
+                    m += 1
+            if m < 2:
+                continue
+            out[b, column] = hull_signed_distance(robot_position[b, 0], robot_position[b, 1], cx, cy, r, m) \
+                - robot_radius[b]
+            column += 1
+
+
+def max_groups(max_humans: int) -> int:
+    """Columns needed for groups of at least two among `max_humans`."""
+    return max_humans // 2
+
+
+@njit(cache=True)
+def reduce_groups(human_position, human_velocity, human_radius, human_group, human_active, out, out_mask):
+    """GroupNav's reduced state: one entry per group (lone walkers are groups of one).
+
+    An entry is [cx, cy, vx, vy, radius]: the members' mean position and velocity, and the
+    smallest radius around that centroid covering every member's disc (max |p_i - c| + r_i).
+    Groups come first in ascending id, then lone walkers in their order.
+
+    Args:
+        human_*: (B, N, 2) or (B, N). out: (B, N, 5) and out_mask: (B, N), written in place.
+    """
+    b_rows, n = human_group.shape
+    for b in range(b_rows):
+        out[b] = 0.0
+        out_mask[b] = False
+        entry = 0
+        last = -1
+        while True:
+            gid = -1
+            for i in range(n):
+                g = human_group[b, i]
+                if human_active[b, i] and g > last and (gid < 0 or g < gid):
+                    gid = g
+            if gid < 0:
+                break
+            last = gid
+            m, sx, sy, svx, svy = 0, 0.0, 0.0, 0.0, 0.0
+            for i in range(n):
+                if human_active[b, i] and human_group[b, i] == gid:
+                    m += 1
+                    sx += human_position[b, i, 0]
+                    sy += human_position[b, i, 1]
+                    svx += human_velocity[b, i, 0]
+                    svy += human_velocity[b, i, 1]
+            cx, cy = sx / m, sy / m
+            radius = 0.0
+            for i in range(n):
+                if human_active[b, i] and human_group[b, i] == gid:
+                    radius = max(radius, math.hypot(human_position[b, i, 0] - cx, human_position[b, i, 1] - cy)
+                                 + human_radius[b, i])
+            out[b, entry, 0], out[b, entry, 1], out[b, entry, 2], out[b, entry, 3] = cx, cy, svx / m, svy / m
+            out[b, entry, 4] = radius
+            out_mask[b, entry] = True
+            entry += 1
+        for i in range(n):
+            if human_active[b, i] and human_group[b, i] < 0:
+                out[b, entry, 0], out[b, entry, 1] = human_position[b, i, 0], human_position[b, i, 1]
+                out[b, entry, 2], out[b, entry, 3] = human_velocity[b, i, 0], human_velocity[b, i, 1]
+                out[b, entry, 4] = human_radius[b, i]
+                out_mask[b, entry] = True
+                entry += 1

@@ -1,0 +1,78 @@
+"""Shaped rewards of the group-navigation study (GroupNav, Katyal et al. 2022, and its follow-up).
+
+`progress` (eq. 4): R = C_prog (d_goal(t-1) - d_goal(t)) + C_goal 1[success]
+    - C_disc sum_i (d_disc - d_i) 1[d_coll <= d_i <= d_disc] - C_coll sum_i 1[d_i < d_coll]
+`smooth_avoid` (eq. 8): the discomfort term without its indicator, over every human:
+    - C_avoid sum_i (d_disc - d_i).
+Both add - C_group sum_g 1[inside group g's space]. d_i is the gap between the robot's and human
+i's discs along the step (as the collision check measures it), d_goal the distance to the goal.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+from pydantic import Field
+
+from crowdnav.sim.outcome import SUCCESS
+from crowdnav.sim.registry import ComponentConfig
+from crowdnav.sim.rewards.base import REWARDS
+from crowdnav.sim.step_context import StepContext
+
+
+class ShapedRewardConfig(ComponentConfig):
+    c_prog: float = Field(1.0, ge=0.0)  # per metre of progress toward the goal
+    c_goal: float = Field(5.0, ge=0.0)
+    c_coll: float = Field(5.0, ge=0.0)  # per human in contact
+    c_group: float = Field(5.0, ge=0.0)  # per group whose space the robot's disc overlaps
+    d_disc: float = Field(0.2, ge=0.0)  # metres: the discomfort distance
+    d_coll: float = Field(0.0, ge=0.0)  # metres: gaps below this count as contact
+
+
+class ProgressRewardConfig(ShapedRewardConfig):
+    type: Literal["progress"] = "progress"
+    c_disc: float = Field(1.0, ge=0.0)  # per metre inside the discomfort distance, per human
+
+
+class SmoothAvoidRewardConfig(ShapedRewardConfig):
+    type: Literal["smooth_avoid"] = "smooth_avoid"
+    c_avoid: float = Field(0.05, ge=0.0)  # per metre of (d_disc - gap), per human
+
+
+def common_terms(config: ShapedRewardConfig, ctx: StepContext, outcome: np.ndarray) -> dict[str, np.ndarray]:
+    gap, active = ctx.human_gap, ctx.human_active
+    groups = (ctx.group_gap < 0).sum(axis=1) if ctx.group_gap.shape[1] else np.zeros(outcome.shape)
+    return {
+        "progress": config.c_prog * (ctx.goal_distance - ctx.next_goal_distance),
+        "goal": config.c_goal * (outcome == SUCCESS),
+        "collision": -config.c_coll * ((gap < config.d_coll) & active).sum(axis=1),
+        "group": -config.c_group * groups,
+    }
+
+
+class ProgressReward:
+    def __init__(self, config: ProgressRewardConfig) -> None:
+        self.config = config
+
+    def __call__(self, ctx: StepContext, outcome: np.ndarray) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+        c, gap = self.config, ctx.human_gap
+        close = ctx.human_active & (gap >= c.d_coll) & (gap <= c.d_disc)
+        terms = common_terms(c, ctx, outcome)
+        terms["discomfort"] = -c.c_disc * np.where(close, c.d_disc - gap, 0.0).sum(axis=1)
+        return sum(terms.values()), terms
+
+
+class SmoothAvoidReward:
+    def __init__(self, config: SmoothAvoidRewardConfig) -> None:
+        self.config = config
+
+    def __call__(self, ctx: StepContext, outcome: np.ndarray) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+        c = self.config
+        terms = common_terms(c, ctx, outcome)
+        terms["avoid"] = -c.c_avoid * np.where(ctx.human_active, c.d_disc - ctx.human_gap, 0.0).sum(axis=1)
+        return sum(terms.values()), terms
+
+
+REWARDS.register("progress", ProgressRewardConfig)(ProgressReward)
+REWARDS.register("smooth_avoid", SmoothAvoidRewardConfig)(SmoothAvoidReward)
