@@ -69,3 +69,19 @@ def test_reduced_state_of_hand_built_groups():
     np.testing.assert_allclose(out[0, 0], [1.0, 0.0, 1.0, 0.5, 1.0 + 0.5])  # centroid, mean velocity, cover
     np.testing.assert_allclose(out[0, 1], [5.0, 5.0, 0.0, -1.0, 0.4])  # the lone walker as itself
     np.testing.assert_array_equal(mask[0], [True, True, False, False])  # the inactive human is gone
+
+
+def test_group_observation_through_the_env():
+    from gymnasium.utils.env_checker import check_env
+
+    from crowdnav.envs import CrowdNavEnv
+
+    env = CrowdNavEnv(preset="group_strict", observation="groups")
+    check_env(env, skip_render_check=True)
+    obs, _ = env.reset(seed=4)
+    s = env.sim.state
+    groups = [g for g in np.unique(s.human_group[0]) if g >= 0]
+    lone = int((s.human_group[0] < 0).sum())
+    assert obs["group_mask"].sum() == len(groups) + lone
+    first = s.human_group[0] == groups[0]
+    np.testing.assert_allclose(obs["groups"][0, 0:2], s.human_position[0, first].mean(axis=0))

@@ -81,14 +81,23 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
 
 
 def cmd_train(args: argparse.Namespace) -> int:
+    from crowdnav.policies import PPO_NAMES
     from crowdnav.presets import parse_override
-    from crowdnav.training.config import load_train_config
-    from crowdnav.training.td_value import train
 
     try:
         overrides = dict(parse_override(text) for text in args.set)
-        config = load_train_config(args.preset, args.policy, overrides)
-        model = train(config, args.out, resume=args.resume, progress=not args.quiet, tensorboard=args.tensorboard)
+        if args.policy in PPO_NAMES:
+            from crowdnav.training.ppo import load_ppo_config, train_ppo
+
+            config = load_ppo_config(args.preset or "default", args.policy, overrides)
+            model = train_ppo(config, args.out, resume=args.resume, progress=not args.quiet,
+                              tensorboard=args.tensorboard)
+        else:
+            from crowdnav.training.config import load_train_config
+            from crowdnav.training.td_value import train
+
+            config = load_train_config(args.preset or "paper", args.policy, overrides)
+            model = train(config, args.out, resume=args.resume, progress=not args.quiet, tensorboard=args.tensorboard)
     except ValueError as err:
         return _fail(str(err))
     print(f"wrote {model} (best on validation), {Path(args.out) / 'metrics.csv'} and the checkpoint")
@@ -169,8 +178,7 @@ def cmd_presets(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from crowdnav.policies import LEARNED_POLICIES, POLICIES
-    from crowdnav.training.config import TRAIN_PRESETS
+    from crowdnav.policies import LEARNED_POLICIES, POLICIES, PPO_NAMES
     from crowdnav.sim.scenarios import SCENARIOS
     from crowdnav.sim.splits import SPLITS
 
@@ -200,9 +208,10 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     ev.set_defaults(func=cmd_evaluate)
 
-    tr = sub.add_parser("train", help="train a value network: imitation of ORCA, then TD learning")
-    tr.add_argument("--policy", required=True, choices=LEARNED_POLICIES)
-    tr.add_argument("--preset", default="paper", choices=sorted(TRAIN_PRESETS), help="training recipe")
+    tr = sub.add_parser("train", help="train a value network (imitation of ORCA, then TD learning) or a PPO robot")
+    tr.add_argument("--policy", required=True, choices=LEARNED_POLICIES + PPO_NAMES)
+    tr.add_argument("--preset", default=None, help="training recipe: paper (default), fresh, fast, smoke for "
+                    "value networks; default, curriculum, smoke for PPO")
     tr.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                     help="override a training field, e.g. --set rl_episodes=2000 or --set env_preset=square_crossing")
     tr.add_argument("--out", required=True, help="run directory (model.pt, checkpoint.pt, metrics.csv)")

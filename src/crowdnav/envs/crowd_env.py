@@ -9,6 +9,7 @@ import numpy as np
 from gymnasium.vector import AutoresetMode
 
 from crowdnav.envs.observation import ObservationBuilder, unbatch
+from crowdnav.envs.render import render_frame
 from crowdnav.envs.vector_env import CrowdNavVectorEnv
 from crowdnav.sim.config import SimConfig
 from crowdnav.sim.simulator import Components
@@ -36,17 +37,19 @@ class CrowdNavEnv(gym.Env):
         other ending outcome of the termination rule; truncated at the time limit.
         `info["outcome"]` names it.
 
+    Rendering: render_mode="rgb_array" gives top-down frames (`crowdnav.envs.render`).
+
     The env steps through a one-env `CrowdNavVectorEnv`, crowdnav's one stepping path.
     """
 
-    metadata = {"render_modes": []}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
 
     def __init__(self, preset: str = "crowdnav", config: SimConfig | None = None,
                  overrides: dict[str, Any] | None = None, action_type: str = "discrete",
                  render_mode: str | None = None, components: Components | None = None,
-                 observation: str | ObservationBuilder = "default", privileged: bool = False) -> None:
-        if render_mode is not None:
-            raise ValueError("CrowdNavEnv draws nothing itself; record episodes and use crowdnav.viz")
+                 observation: str | ObservationBuilder = "humans", privileged: bool = False) -> None:
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         self.vector = CrowdNavVectorEnv(1, preset, config, overrides, action_type, components, observation,
                                         privileged, AutoresetMode.DISABLED)
         self.config = self.vector.config
@@ -74,3 +77,6 @@ class CrowdNavEnv(gym.Env):
         info = {k: v[0].item() if isinstance(v[0], np.generic) else v[0] for k, v in infos.items()}
         info["time"] = float(self.sim.state.time[0])
         return unbatch(obs, 0), float(reward[0]), bool(terminated[0]), bool(truncated[0]), info
+
+    def render(self) -> np.ndarray | None:
+        return render_frame(self.sim.state, 0) if self.render_mode == "rgb_array" else None

@@ -17,6 +17,7 @@ from typing import NamedTuple, Protocol
 import numpy as np
 from gymnasium import spaces
 
+from crowdnav.sim.groups import reduce_groups
 from crowdnav.sim.record import EpisodeRecord
 from crowdnav.sim.registry import Registry
 from crowdnav.sim.state import WorldState
@@ -100,7 +101,34 @@ class DefaultObservation:
         return obs
 
 
-OBSERVATIONS.register("default")(DefaultObservation)
+class GroupObservation(DefaultObservation):
+    """GroupNav's reduced state: "robot" as above, and instead of one row per human, "groups"
+    (M, 5: cx, cy, vx, vy, radius) with "group_mask" (M,): one row per walking group (centroid,
+    mean velocity, radius covering every member's disc) and per lone walker, groups first.
+    M is the scenario's maximum number of humans (every walker alone)."""
+
+    def space(self, max_humans: int, max_walls: int) -> spaces.Dict:
+        items = dict(super().space(max_humans, max_walls).spaces)
+        for key in ("humans", "human_mask", "human_group"):
+            del items[key]
+        items["groups"] = spaces.Box(-BIG, BIG, (max_humans, len(HUMAN_FIELDS)), np.float64)
+        items["group_mask"] = spaces.MultiBinary(max_humans)
+        return spaces.Dict(items)
+
+    def observe(self, state: WorldState) -> dict[str, np.ndarray]:
+        obs = super().observe(state)
+        for key in ("humans", "human_mask", "human_group"):
+            del obs[key]
+        groups = np.zeros(state.human_position.shape[:2] + (len(HUMAN_FIELDS),))
+        mask = np.zeros(state.human_active.shape, dtype=bool)
+        reduce_groups(state.human_position, state.human_velocity, state.human_radius, state.human_group,
+                      state.human_active, groups, mask)
+        obs["groups"], obs["group_mask"] = groups, mask.astype(np.int8)
+        return obs
+
+
+OBSERVATIONS.register("humans")(DefaultObservation)
+OBSERVATIONS.register("groups")(GroupObservation)
 
 
 def make_observation(observation: str | ObservationBuilder) -> ObservationBuilder:

@@ -4,8 +4,8 @@ Episodes step through `CrowdNavVectorEnv` (autoreset disabled: each env plays on
 the components, observation builder and rules of the env are those the policy meets. The policy
 is anything with `act(batched observation) -> (E, 2)` kinematics actions (see
 `crowdnav.policies.base.RobotPolicy`); one whose `privileged` attribute is true gets the humans'
-next velocities in its observation. Training collects experience with this and evaluation measures
-with it.
+next velocities in its observation, and one with an `observation` attribute the builder it
+names. Training collects experience with this and evaluation measures with it.
 """
 
 from __future__ import annotations
@@ -30,8 +30,10 @@ class Actor(Protocol):
 
 
 def rollout_env(config: SimConfig, num_envs: int, policy: Actor, components: Components | None = None,
-                observation: str | ObservationBuilder = "default") -> CrowdNavVectorEnv:
-    """A vector env for `run_batch`: continuous actions, no autoreset, privileged if the policy asks."""
+                observation: str | ObservationBuilder | None = None) -> CrowdNavVectorEnv:
+    """A vector env for `run_batch`: continuous actions, no autoreset, privileged if the policy asks,
+    and the observation the policy names in its `observation` attribute unless one is given."""
+    observation = observation or getattr(policy, "observation", "humans")
     return CrowdNavVectorEnv(num_envs, config=config, action_type="continuous", components=components,
                              observation=observation, privileged=bool(getattr(policy, "privileged", False)),
                              autoreset_mode=AutoresetMode.DISABLED)
@@ -97,7 +99,7 @@ def episode_steps(config: SimConfig, max_steps: int | None = None) -> int:
 def run_episodes(config: SimConfig, make_policy: Callable[[], Actor], seeds: Sequence[int],
                  batch_size: int = 100, max_steps: int | None = None, progress: bool = True,
                  components: Components | None = None,
-                 observation: str | ObservationBuilder = "default") -> list[EpisodeRecord]:
+                 observation: str | ObservationBuilder | None = None) -> list[EpisodeRecord]:
     """Record one episode per seed, `batch_size` envs at a time.
 
     Args:

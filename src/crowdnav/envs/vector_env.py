@@ -66,24 +66,28 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
         observation: a registered observation builder's name, or a builder.
         privileged: add the humans' next velocities to the observation (simulator lookahead).
         action_type: "discrete" (the lattice) or "continuous" (kinematics units).
+        max_humans: pad observations to this many humans (default: the scenario's maximum), so
+            that `set_config` can later switch to a larger crowd.
     """
 
     def __init__(self, num_envs: int = 8, preset: str = "crowdnav", config: SimConfig | None = None,
                  overrides: dict[str, Any] | None = None, action_type: str = "discrete",
-                 components: Components | None = None, observation: str | ObservationBuilder = "default",
-                 privileged: bool = False, autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP) -> None:
+                 components: Components | None = None, observation: str | ObservationBuilder = "humans",
+                 privileged: bool = False, autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
+                 max_humans: int | None = None) -> None:
         self.config = resolve_config(preset, config, overrides)
         self.num_envs = num_envs
         self.autoreset_mode = AutoresetMode(autoreset_mode)
         self.metadata = {"autoreset_mode": self.autoreset_mode, "render_modes": []}
-        self.sim = CrowdSimulator(self.config, num_envs=num_envs, components=components)
+        self.components = components
+        self.sim = CrowdSimulator(self.config, num_envs=num_envs, components=components, max_humans=max_humans)
         self.observation = make_observation(observation)
         self.privileged = privileged
         self.actions = action_table(self.config, action_type)
-        space = self.observation.space(self.sim.scenario.max_humans, self.sim.scenario.max_walls)
+        humans = self.sim.state.max_humans
+        space = self.observation.space(humans, self.sim.scenario.max_walls)
         if privileged:
-            space = gym.spaces.Dict({**space.spaces, PRIVILEGED_KEY: gym.spaces.Box(
-                -BIG, BIG, (self.sim.scenario.max_humans, 2), np.float64)})
+            space = gym.spaces.Dict({**space.spaces, PRIVILEGED_KEY: gym.spaces.Box(-BIG, BIG, (humans, 2), np.float64)})
         self.single_observation_space = space
         if self.actions is None:
             self.single_action_space = continuous_space(self.config.robot.kinematics, self.config.robot.v_pref)
@@ -95,6 +99,16 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
         self._ended = np.zeros(num_envs, dtype=bool)  # episode over, not yet restarted
         self.episode_seeds = np.zeros(num_envs, dtype=np.int64)
         self.last_step: StepResult | None = None
+
+    def set_config(self, config: SimConfig) -> None:
+        """Switch to `config` (e.g. the next stage of a curriculum); call `reset` next. The spaces stay
+        as they are: its crowd must fit the observation and its walls the current ones."""
+        sim = CrowdSimulator(config, self.num_envs, self.components, max_humans=self.sim.state.max_humans)
+        if sim.scenario.max_walls != self.sim.scenario.max_walls:
+            raise ValueError("the new setting has another number of walls than the observation holds")
+        if config.robot.kinematics != self.config.robot.kinematics or config.robot.v_pref != self.config.robot.v_pref:
+            raise ValueError("the new setting changes the robot's kinematics or speed, which the action space fixes")
+        self.config, self.sim = config, sim
 
     @property
     def state(self) -> WorldState:

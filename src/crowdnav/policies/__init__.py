@@ -52,6 +52,25 @@ def _learned(name: str) -> Callable[..., ValuePlanner]:
 for _name in LEARNED_POLICIES:
     POLICIES.register(_name)(_learned(_name))
 
+PPO_NAMES = ("ppo", "ppo_group")
+
+
+def _ppo(name: str) -> Callable[..., RobotPolicy]:
+    def build(config: SimConfig, model: str | Path | None = None, **_: Any) -> RobotPolicy:
+        from crowdnav.policies.ppo_policy import load_ppo  # Stable-Baselines3 only when asked for
+
+        path = Path(model) if model is not None else pretrained_path(name)
+        if model is None and not path.exists():
+            raise ModelFileError(f"no {name} model ships with this version; train one with "
+                                 f"`crowdnav train --policy {name} --out runs/{name}` and pass --model runs/{name}")
+        return load_ppo(name, path, config.robot.v_pref)
+
+    return build
+
+
+for _name in PPO_NAMES:
+    POLICIES.register(_name)(_ppo(_name))
+
 
 def make_policy(name: str, config: SimConfig, safety_space: float = 0.0, model: str | Path | None = None,
                 lookahead: TransitionName | None = None, components: Components | None = None) -> RobotPolicy:
@@ -85,4 +104,4 @@ def load_planner(name: str, config: SimConfig, model: str | Path | None = None,
 
 
 __all__ = ["RobotPolicy", "ORCARobot", "SocialForceRobot", "StraightLineRobot", "ValuePlanner", "POLICIES",
-           "SCRIPTED_POLICIES", "LEARNED_POLICIES", "make_policy", "load_planner"]
+           "SCRIPTED_POLICIES", "LEARNED_POLICIES", "PPO_NAMES", "make_policy", "load_planner"]

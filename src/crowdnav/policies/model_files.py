@@ -36,11 +36,9 @@ def save_model(path: str | Path, policy: str, network: nn.Module, info: dict[str
     save_atomic({"policy": policy, "state_dict": network.state_dict(), "options": options or {}, "info": info}, path)
 
 
-def load_model(path: str | Path, policy: str | None = None) -> tuple[nn.Module, dict[str, Any]]:
-    """The network stored at `path` (a model file, or a training directory holding model.pt)."""
+def read_model_file(path: str | Path, policy: str | None = None) -> dict[str, Any]:
+    """The dict stored in a model file (tensors and plain values only: loading never runs code)."""
     path = Path(path)
-    if path.is_dir():
-        path = path / MODEL_FILE
     try:
         data = torch.load(path, map_location="cpu", weights_only=True)  # a model file never runs code
     except FileNotFoundError:
@@ -51,6 +49,15 @@ def load_model(path: str | Path, policy: str | None = None) -> tuple[nn.Module, 
         raise ModelFileError(f"{path} is not a crowdnav model (no policy or weights inside)")
     if policy is not None and data["policy"] != policy:
         raise ModelFileError(f"{path} holds a {data['policy']} model, not {policy}")
+    return data
+
+
+def load_model(path: str | Path, policy: str | None = None) -> tuple[nn.Module, dict[str, Any]]:
+    """The value network stored at `path` (a model file, or a training directory holding model.pt)."""
+    path = Path(path)
+    if path.is_dir():
+        path = path / MODEL_FILE
+    data = read_model_file(path, policy)
     try:
         network = make_network(data["policy"], **data.get("options", {}))
     except (TypeError, ValueError) as err:

@@ -72,9 +72,12 @@ class CrowdSimulator:
         config: the simulation setting.
         num_envs: E.
         components: overrides of the components the config names.
+        max_humans: pad the state to this many humans (default: the scenario's maximum), e.g. so
+            that later settings with larger crowds fit the same arrays.
     """
 
-    def __init__(self, config: SimConfig, num_envs: int = 1, components: Components | None = None) -> None:
+    def __init__(self, config: SimConfig, num_envs: int = 1, components: Components | None = None,
+                 max_humans: int | None = None) -> None:
         if num_envs < 1:
             raise ValueError(f"num_envs must be at least 1, got {num_envs}")
         c = components or Components()
@@ -86,7 +89,9 @@ class CrowdSimulator:
         self.reward_fn = c.reward or make_reward(config)
         self.termination = c.termination or make_termination(config)
         self.time_step = config.time_step
-        self.state: WorldState = empty_state(num_envs, self.scenario.max_humans, self.scenario.max_walls)
+        if max_humans is not None and max_humans < self.scenario.max_humans:
+            raise ValueError(f"max_humans={max_humans} is below the scenario's {self.scenario.max_humans} humans")
+        self.state: WorldState = empty_state(num_envs, max_humans or self.scenario.max_humans, self.scenario.max_walls)
         self.rngs = [np.random.default_rng(0) for _ in range(num_envs)]
         self._planned = np.zeros_like(self.state.human_velocity)  # humans' velocities for the next step
         self._stale = np.ones(num_envs, dtype=bool)  # envs whose _planned is out of date

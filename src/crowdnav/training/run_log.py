@@ -16,8 +16,10 @@ class RunLog:
     """Appends one row per validation to `out/metrics.csv` (and to TensorBoard under
     `out/tensorboard` with `tensorboard=True`, which needs the `tensorboard` package)."""
 
-    def __init__(self, out: Path, tensorboard: bool = False) -> None:
+    def __init__(self, out: Path, tensorboard: bool = False, fields: list[str] = LOG_FIELDS,
+                 step_field: str = "episodes") -> None:
         self.path = out / "metrics.csv"
+        self.fields, self.step_field = fields, step_field
         self.writer = None
         if tensorboard:
             try:
@@ -30,15 +32,15 @@ class RunLog:
     def append(self, row: dict[str, Any]) -> None:
         new = not self.path.exists()
         with self.path.open("a", newline="") as f:
-            writer = csv.DictWriter(f, fieldnames=LOG_FIELDS)
+            writer = csv.DictWriter(f, fieldnames=self.fields)
             if new:
                 writer.writeheader()
-            writer.writerow({k: row.get(k, "") for k in LOG_FIELDS})
+            writer.writerow({k: row.get(k, "") for k in self.fields})
         if self.writer is not None:
-            for key in LOG_FIELDS[2:]:
+            for key in self.fields[2:]:
                 value = row.get(key)
                 if isinstance(value, (int, float)) and not math.isnan(value):
-                    self.writer.add_scalar(f"{row['phase']}/{key}", value, row["episodes"])
+                    self.writer.add_scalar(f"{row['phase']}/{key}", value, row[self.step_field])
             self.writer.flush()
 
     def close(self) -> None:

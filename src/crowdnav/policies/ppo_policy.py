@@ -1,0 +1,79 @@
+"""Robots driven by a trained PPO actor (Stable-Baselines3 policy with the attention extractor)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import torch
+from stable_baselines3.common.policies import MultiInputActorCriticPolicy
+from stable_baselines3.common.preprocessing import preprocess_obs
+
+from crowdnav.envs.actions import holonomic_lattice
+from crowdnav.policies.model_files import MODEL_FILE, ModelFileError, read_model_file
+from crowdnav.policies.networks.attention_extractor import AttentionExtractor
+
+PPO_POLICIES = {"ppo": "humans", "ppo_group": "groups"}  # policy -> the observation it reads
+
+
+def actor_critic(observation_space: gym.spaces.Dict, action_space: gym.spaces.Space, entities: str,
+                 net_arch: list[int]) -> MultiInputActorCriticPolicy:
+    """The SB3 actor-critic every crowdnav PPO uses: attention over `entities`, then MLP heads."""
+    return MultiInputActorCriticPolicy(
+        observation_space, action_space, lambda _: 0.0, net_arch=list(net_arch),
+        features_extractor_class=AttentionExtractor, features_extractor_kwargs={"entities": entities})
+
+
+def spaces_from_info(info: dict[str, Any]) -> tuple[gym.spaces.Dict, gym.spaces.Space]:
+    """Rebuild the training spaces from the plain values a model file stores."""
+    obs = gym.spaces.Dict({k: gym.spaces.Box(-np.inf, np.inf, tuple(shape), np.float32)
+                           for k, shape in info["observation_shapes"].items()})
+    n = info["actions"]
+    action = gym.spaces.Discrete(n) if n else gym.spaces.Box(-np.inf, np.inf, (2,), np.float32)
+    return obs, action
+
+
+class PPORobot:
+    """Acts with the mode of the policy's action distribution (deterministic), batched.
+
+    Attributes:
+        observation: the observation builder the policy reads ("humans" or "groups"); runners
+            build their envs with it.
+    """
+
+    privileged = False
+
+    def __init__(self, policy: MultiInputActorCriticPolicy, observation: str, v_pref: float,
+                 discrete: bool) -> None:
+        self.policy = policy.eval()
+        self.observation = observation
+        self.actions = holonomic_lattice(v_pref) if discrete else None
+        self.v_pref = v_pref
+
+    def act(self, obs: dict[str, np.ndarray]) -> np.ndarray:
+        keys = self.policy.observation_space.spaces
+        tensors = {k: torch.as_tensor(obs[k], dtype=torch.float32) for k in keys}
+        with torch.inference_mode():
+            features = self.policy.extract_features(preprocess_obs(tensors, self.policy.observation_space),
+                                                    self.policy.pi_features_extractor)
+            latent = self.policy.mlp_extractor.forward_actor(features)
+            action = self.policy._get_action_dist_from_latent(latent).mode().numpy()
+        if self.actions is not None:
+            return self.actions[action.astype(np.int64)]
+        return np.clip(action.astype(np.float64), -self.v_pref, self.v_pref)
+
+
+def load_ppo(name: str, path: str | Path, v_pref: float) -> PPORobot:
+    """The PPO robot stored at `path` (a model file or a training directory holding model.pt)."""
+    path = Path(path)
+    data = read_model_file(path / MODEL_FILE if path.is_dir() else path, name)
+    info = data["info"]
+    try:
+        obs_space, action_space = spaces_from_info(info)
+        policy = actor_critic(obs_space, action_space, PPO_POLICIES[name], info["net_arch"])
+        policy.load_state_dict(data["state_dict"])
+    except (KeyError, RuntimeError, ValueError) as err:
+        raise ModelFileError(f"{path}: cannot rebuild its {name} policy: {err}") from None
+    return PPORobot(policy, PPO_POLICIES[name], v_pref, discrete=bool(info["actions"]))

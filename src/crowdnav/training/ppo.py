@@ -1,0 +1,282 @@
+"""PPO through Stable-Baselines3 on the batched env, with curricula of environment stages.
+
+Read top to bottom: `train_ppo` builds the SB3 VecEnv over `CrowdNavVectorEnv` (one batched
+kernel step for all envs), the actor-critic with the attention extractor over humans (`ppo`) or
+over the reduced group state (`ppo_group`), and one callback that, after each rollout, advances the
+curriculum, validates on the target setting (keeping the best model as model.pt), logs
+metrics.csv and writes the resumable checkpoint.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import time
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+import torch
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, PositiveInt, ValidationError
+from stable_baselines3 import PPO
+from stable_baselines3.common.callbacks import BaseCallback
+from tqdm.auto import tqdm
+
+import crowdnav
+from crowdnav.envs.rollout import run_episodes
+from crowdnav.envs.sb3 import SB3VecEnv
+from crowdnav.evaluation.artifacts import write_text_atomic
+from crowdnav.policies.model_files import MODEL_FILE, save_atomic
+from crowdnav.policies.networks.attention_extractor import AttentionExtractor
+from crowdnav.policies.ppo_policy import PPO_POLICIES, PPORobot
+from crowdnav.presets import ConfigError, apply_overrides, load_preset
+from crowdnav.sim.config import SimConfig
+from crowdnav.sim.metrics import episode_metrics
+from crowdnav.sim.splits import case_seed
+from crowdnav.training.run_log import RunLog
+
+log = logging.getLogger(__name__)
+CHECKPOINT_FILE = "checkpoint.zip"  # SB3's model with optimizer state
+STATE_FILE = "checkpoint.json"  # where the run stands: steps, stage, best score
+PPO_LOG_FIELDS = ["phase", "steps", "stage", "val_success", "val_collision", "val_intrusion", "val_timeout",
+                  "val_time_to_goal", "val_return", "stage_success", "seconds"]
+
+
+class CurriculumStage(BaseModel):
+    """A setting played before the run's target setting, and when to move on from it."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    name: str
+    env_overrides: dict[str, Any] = {}  # on top of the run's env_preset and env_overrides
+    max_steps: PositiveInt | None = None  # move on after this many env steps in the stage
+    promote_success: float | None = Field(None, gt=0.0, le=1.0)  # ... or once validation in it reaches this
+
+
+class PPOConfig(BaseModel):
+    """PPO on a crowdnav setting. Steps are env steps (all envs counted); times in seconds."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    policy: Literal["ppo", "ppo_group"] = "ppo_group"
+    env_preset: str = "group_strict"  # the target setting: validation and the final stage
+    env_overrides: dict[str, Any] = {}
+    reward: dict[str, Any] = {"type": "progress"}  # the training reward (validation reports the preset's)
+    action_type: Literal["discrete", "continuous"] = "discrete"
+    seed: int = 0
+    num_envs: PositiveInt = 32
+    total_steps: PositiveInt = 1_000_000
+    n_steps: PositiveInt = 128  # rollout length per env between updates
+    batch_size: PositiveInt = 1024
+    n_epochs: PositiveInt = 4
+    learning_rate: PositiveFloat = 3e-4
+    gamma: float = Field(0.99, gt=0.0, le=1.0)  # per step
+    gae_lambda: float = Field(0.95, ge=0.0, le=1.0)
+    clip_range: PositiveFloat = 0.2
+    ent_coef: float = Field(0.01, ge=0.0)
+    net_arch: list[PositiveInt] = [64, 64]
+    val_every_steps: PositiveInt = 100_000
+    val_episodes: PositiveInt = 100
+    curriculum: list[CurriculumStage] = []
+    torch_threads: PositiveInt = 1  # 2 threads on a loaded 2-core machine are far slower than 1
+
+    @property
+    def observation(self) -> str:
+        return PPO_POLICIES[self.policy]
+
+    def target_setting(self) -> SimConfig:
+        return load_preset(self.env_preset, self.env_overrides)
+
+    def stage_setting(self, stage: int) -> SimConfig:
+        """Setting of stage `stage` (len(curriculum) is the target), with the training reward."""
+        overrides = dict(self.env_overrides)
+        if stage < len(self.curriculum):
+            overrides.update(self.curriculum[stage].env_overrides)
+        overrides["reward"] = self.reward
+        return load_preset(self.env_preset, overrides)
+
+
+RELAXED = {"termination": {"type": "groups", "intrusion": "ignore"}}
+PPO_PRESETS: dict[str, dict[str, Any]] = {
+    "default": {},
+    # Relaxed (intrusions only measured) for the first half of the steps, then strict.
+    "curriculum": {"curriculum": [{"name": "relaxed", "env_overrides": RELAXED, "max_steps": 500_000}]},
+    "smoke": {"num_envs": 8, "total_steps": 2048, "n_steps": 64, "batch_size": 256, "n_epochs": 2,
+              "val_every_steps": 1024, "val_episodes": 10},
+}
+
+
+def load_ppo_config(preset: str, policy: str, overrides: dict[str, Any] | None = None) -> PPOConfig:
+    if preset not in PPO_PRESETS:
+        raise ConfigError(f"unknown PPO preset {preset!r}; choose one of {sorted(PPO_PRESETS)}")
+    data = apply_overrides({"policy": policy, **PPO_PRESETS[preset]}, overrides or {})
+    try:
+        config = PPOConfig.model_validate(data)
+        config.target_setting()
+        for stage in range(len(config.curriculum) + 1):
+            config.stage_setting(stage)
+    except ValidationError as err:
+        lines = [f"  {'.'.join(str(p) for p in e['loc'])}: {e['msg']}" for e in err.errors()]
+        raise ConfigError(f"invalid PPO config (preset {preset!r}):\n" + "\n".join(lines)) from None
+    return config
+
+
+def validate(robot: PPORobot, setting: SimConfig, episodes: int) -> dict[str, float]:
+    """The greedy policy on the first `episodes` validation cases of `setting`."""
+    seeds = [case_seed(setting.splits, "val", k) for k in range(episodes)]
+    records = run_episodes(setting, lambda: robot, seeds, batch_size=episodes, progress=False)
+    metrics = [episode_metrics(r, setting.gamma, setting.discomfort_dist) for r in records]
+    times = [m.time for m in metrics if m.outcome == "success"]
+    share = lambda outcome: sum(m.outcome == outcome for m in metrics) / len(metrics)  # noqa: E731
+    return {"val_success": share("success"), "val_collision": share("collision"),
+            "val_intrusion": sum(m.intrusions > 0 for m in metrics) / len(metrics), "val_timeout": share("timeout"),
+            "val_time_to_goal": float(np.mean(times)) if times else float("nan"),
+            "val_return": float(np.mean([m.discounted_return for m in metrics]))}
+
+
+class RunState(BaseModel):
+    steps: int = 0
+    stage: int = 0
+    stage_start: int = 0  # steps when the current stage began
+    best: float = -float("inf")
+    seconds: float = 0.0
+    next_val: int = 0
+
+
+def model_info(model: PPO, config: PPOConfig, extra: dict[str, Any]) -> dict[str, Any]:
+    obs_space = model.observation_space
+    n = int(model.action_space.n) if config.action_type == "discrete" else 0
+    return {"observation_shapes": {k: list(v.shape) for k, v in obs_space.spaces.items()}, "actions": n,
+            "net_arch": list(config.net_arch), "ppo_config": config.model_dump(mode="json"), **extra}
+
+
+class RunCallback(BaseCallback):
+    """After each rollout: curriculum, validation, best model, metrics row, checkpoint; a progress bar."""
+
+    def __init__(self, config: PPOConfig, out: Path, venv: SB3VecEnv, state: RunState, run_log: RunLog,
+                 progress: bool) -> None:
+        super().__init__()
+        self.config, self.out, self.venv, self.state, self.run_log = config, out, venv, state, run_log
+        self.bar = tqdm(total=config.total_steps, initial=state.steps, desc="PPO steps", unit="step",
+                        disable=not progress)
+        self.clock = time.perf_counter()
+
+    def _on_step(self) -> bool:
+        self.bar.update(self.venv.num_envs)
+        return True
+
+    def robot(self) -> PPORobot:
+        return PPORobot(self.model.policy, self.config.observation, self.config.target_setting().robot.v_pref,
+                        self.config.action_type == "discrete")
+
+    def _on_rollout_end(self) -> None:
+        c, s = self.config, self.state
+        s.steps = int(self.model.num_timesteps)
+        s.seconds += time.perf_counter() - self.clock
+        self.clock = time.perf_counter()
+        if s.steps < s.next_val and s.steps < c.total_steps:
+            return
+        s.next_val = s.steps + c.val_every_steps
+        row: dict[str, Any] = {"phase": "ppo", "steps": s.steps, "stage": self.stage_name()}
+        row |= validate(self.robot(), c.target_setting(), c.val_episodes)
+        stage = c.curriculum[s.stage] if s.stage < len(c.curriculum) else None
+        promote = stage is not None and stage.max_steps is not None and s.steps - s.stage_start >= stage.max_steps
+        if stage is not None and stage.promote_success is not None:
+            in_stage = validate(self.robot(), c.stage_setting(s.stage).model_copy(
+                update={"reward": c.target_setting().reward}), c.val_episodes)
+            row["stage_success"] = in_stage["val_success"]
+            promote |= in_stage["val_success"] >= stage.promote_success
+        score = row["val_success"] * 1000 + row["val_return"]
+        if score > s.best:
+            s.best = score
+            save_atomic({"policy": c.policy, "state_dict": self.model.policy.state_dict(),
+                         "info": model_info(self.model, c, {k: v for k, v in row.items() if k != "phase"})},
+                        self.out / MODEL_FILE)
+        row["seconds"] = round(s.seconds, 1)
+        self.run_log.append(row)
+        self.bar.set_postfix(val_success=row["val_success"], stage=row["stage"])
+        if promote:
+            self.advance()
+        self.save_checkpoint()
+        self.clock = time.perf_counter()
+
+    def stage_name(self) -> str:
+        c, s = self.config, self.state
+        return c.curriculum[s.stage].name if s.stage < len(c.curriculum) else "target"
+
+    def advance(self) -> None:
+        """Move the running env to the next stage; episodes in flight end with the rollout."""
+        s = self.state
+        s.stage, s.stage_start = s.stage + 1, s.steps
+        log.info("curriculum: stage %s from step %d", self.stage_name(), s.steps)
+        self.venv.env.set_config(self.config.stage_setting(s.stage))
+        self.model._last_obs = self.venv.reset()
+        self.model._last_episode_starts = np.ones(self.venv.num_envs, dtype=bool)
+
+    def save_checkpoint(self) -> None:
+        tmp = self.out / f".{CHECKPOINT_FILE}.tmp.zip"
+        self.model.save(tmp)
+        tmp.replace(self.out / CHECKPOINT_FILE)
+        write_text_atomic(self.out / STATE_FILE, self.state.model_dump_json())
+
+    def _on_training_end(self) -> None:
+        self.bar.close()
+
+
+def make_venv(config: PPOConfig, stage: int) -> SB3VecEnv:
+    settings = [config.stage_setting(k) for k in range(len(config.curriculum) + 1)]
+    from crowdnav.sim.scenarios import make_scenario
+
+    most = max(make_scenario(s.scenario, s.robot).max_humans for s in settings)  # every stage fits the spaces
+    return SB3VecEnv.make(config.num_envs, config=settings[stage], action_type=config.action_type,
+                          observation=config.observation, max_humans=most)
+
+
+def train_ppo(config: PPOConfig, out_dir: str | Path, resume: bool = False, progress: bool = True,
+              tensorboard: bool = False, stop_after: int | None = None) -> Path:
+    """Train a PPO robot into `out_dir` (model.pt best on validation, checkpoint.zip/.json,
+    metrics.csv, train_config.yaml) and return the model's path.
+
+    Args:
+        resume: continue from the checkpoint (same config; SB3's optimizer and policy are restored,
+            the envs start new episodes, so a resumed run is close to, not bit-equal with, a whole one).
+        stop_after: stop at the first rollout end past this many steps, as an interruption would.
+    """
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    torch.set_num_threads(config.torch_threads)
+    state_path, checkpoint = out / STATE_FILE, out / CHECKPOINT_FILE
+    if resume and state_path.exists():
+        saved = yaml.safe_load((out / "train_config.yaml").read_text())["ppo_config"]
+        if PPOConfig.model_validate(saved) != config:
+            raise ValueError("the checkpoint was written with another PPO config; pass the same options")
+        state = RunState.model_validate_json(state_path.read_text())
+        venv = make_venv(config, state.stage)
+        model = PPO.load(checkpoint, env=venv, device="cpu")
+        log.info("resumed %s at %d steps", out, state.steps)
+    elif state_path.exists() or (out / "metrics.csv").exists():
+        raise ValueError(f"{out} already holds a training run: pass --resume to continue it or pick a new --out")
+    else:
+        state = RunState()
+        venv = make_venv(config, 0)
+        model = PPO("MultiInputPolicy", venv, n_steps=config.n_steps, batch_size=config.batch_size,
+                    n_epochs=config.n_epochs, learning_rate=config.learning_rate, gamma=config.gamma,
+                    gae_lambda=config.gae_lambda, clip_range=config.clip_range, ent_coef=config.ent_coef,
+                    seed=config.seed, device="cpu",
+                    policy_kwargs={"net_arch": list(config.net_arch), "features_extractor_class": AttentionExtractor,
+                                   "features_extractor_kwargs": {"entities": config.observation}})
+        write_text_atomic(out / "train_config.yaml", yaml.safe_dump(
+            {"crowdnav_version": crowdnav.__version__, "ppo_config": config.model_dump(mode="json"),
+             "target_setting": config.target_setting().model_dump(mode="json")}, sort_keys=False))
+    run_log = RunLog(out, tensorboard, PPO_LOG_FIELDS, step_field="steps")
+    callback = RunCallback(config, out, venv, state, run_log, progress)
+    remaining = config.total_steps - state.steps
+    if stop_after is not None:
+        remaining = min(remaining, max(0, stop_after - state.steps))
+    try:
+        if remaining > 0:
+            model.learn(remaining, callback=callback, reset_num_timesteps=False)
+    finally:
+        run_log.close()
+    return out / MODEL_FILE

@@ -1,0 +1,89 @@
+"""PPO through Stable-Baselines3: the VecEnv adapter, SB3's own helpers, a tiny run, curriculum, resume."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from gymnasium.vector import AutoresetMode
+from stable_baselines3.common.env_checker import check_env as sb3_check_env
+from stable_baselines3.common.env_util import make_vec_env
+
+import crowdnav.envs  # noqa: F401  (registers the env ids)
+from crowdnav.envs import CrowdNavEnv, CrowdNavVectorEnv
+from crowdnav.envs.sb3 import SB3VecEnv
+from crowdnav.policies import make_policy
+from crowdnav.presets import load_preset
+from crowdnav.training.ppo import CHECKPOINT_FILE, RunState, STATE_FILE, load_ppo_config, train_ppo, validate
+
+
+def test_sb3_helpers_work_on_crowdnav_envs():
+    vec = make_vec_env("crowdnav/GroupCrossing-v0", n_envs=2)  # passes render_mode="rgb_array"
+    vec.reset()
+    frame = vec.env_method("render")[0]
+    assert frame.shape == (400, 400, 3) and frame.dtype == np.uint8
+    assert (frame != 255).any()  # something was drawn
+    sb3_check_env(CrowdNavEnv(preset="group_strict", observation="groups"))
+
+
+def test_adapter_resets_in_the_same_step_with_the_terminal_observation():
+    kwargs = {"config": load_preset("group_strict"), "observation": "groups"}
+    venv = SB3VecEnv.make(6, **kwargs)
+    twin = CrowdNavVectorEnv(6, autoreset_mode=AutoresetMode.DISABLED, **kwargs)
+    venv.seed(0)
+    first = venv.reset()
+    twin.reset(options={"episode_seeds": [s["episode_seed"] for s in venv.reset_infos]})
+    venv.seed(0)
+    np.testing.assert_array_equal(venv.reset()["groups"], first["groups"])  # seeded resets repeat
+    twin.reset(options={"episode_seeds": [s["episode_seed"] for s in venv.reset_infos]})
+    rng = np.random.default_rng(1)
+    for _ in range(150):
+        actions = rng.integers(0, 81, 6)
+        obs, reward, done, infos = venv.step(actions)
+        t_obs, t_reward, t_term, t_trunc, t_info = twin.step(actions)
+        if done.any():
+            break
+    assert done.any()
+    np.testing.assert_array_equal(reward, t_reward.astype(np.float32))
+    for i in np.flatnonzero(done):
+        np.testing.assert_array_equal(infos[i]["terminal_observation"]["robot"], t_obs["robot"][i])
+        assert infos[i]["TimeLimit.truncated"] == bool(t_trunc[i] and not t_term[i])
+        assert infos[i]["outcome"] == t_info["outcome"][i]
+        assert not np.array_equal(obs["robot"][i], t_obs["robot"][i])  # a new episode began
+    assert all("terminal_observation" not in infos[i] for i in np.flatnonzero(~done))
+
+
+def test_a_tiny_ppo_run_improves_and_its_model_evaluates(tmp_path):
+    # One standing human: learning to walk to the goal is a few thousand steps of PPO.
+    setting = {"scenario.num_humans": 1, "human_model": {"type": "static"}}
+    overrides = {"env_preset": "crowdnav", "env_overrides": setting, "total_steps": 32_768,
+                 "num_envs": 16, "n_steps": 128, "batch_size": 512, "n_epochs": 4, "learning_rate": 1e-3,
+                 "ent_coef": 0.0, "val_every_steps": 8192, "val_episodes": 20}
+    config = load_ppo_config("smoke", "ppo", overrides)
+    model = train_ppo(config, tmp_path / "run", progress=False)
+    rows = [line.split(",") for line in (tmp_path / "run" / "metrics.csv").read_text().splitlines()]
+    ret = rows[0].index("val_return")
+    returns = [float(row[ret]) for row in rows[1:]]  # the first row validates after one rollout
+    assert max(returns[1:]) > returns[0] + 0.05
+    policy = make_policy("ppo", load_preset("crowdnav", setting), model=model)
+    assert policy.observation == "humans"
+    assert validate(policy, load_preset("crowdnav", setting), 20)["val_success"] > 0.5
+
+
+def test_curriculum_promotes_on_steps_and_resume_continues(tmp_path):
+    stages = [{"name": "relaxed", "env_overrides": {"termination": {"type": "groups", "intrusion": "ignore"}},
+               "max_steps": 1024},
+              {"name": "bigger", "env_overrides": {"scenario.num_humans": 12}, "max_steps": 1024}]
+    config = load_ppo_config("smoke", "ppo_group", {"curriculum": stages, "total_steps": 4096})
+    out = tmp_path / "run"
+    train_ppo(config, out, progress=False, stop_after=1500)
+    assert RunState.model_validate_json((out / STATE_FILE).read_text()).stage == 1
+    assert (out / CHECKPOINT_FILE).exists()
+    with pytest.raises(ValueError, match="--resume"):
+        train_ppo(config, out, progress=False)
+    train_ppo(config, out, resume=True, progress=False)
+    stages_seen = [line.split(",")[2] for line in (out / "metrics.csv").read_text().splitlines()[1:]]
+    assert stages_seen[0] == "relaxed" and "bigger" in stages_seen and stages_seen[-1] == "target"
+    state = RunState.model_validate_json((out / STATE_FILE).read_text())
+    assert state.steps >= 4096 and state.stage == 2
+    with pytest.raises(ValueError, match="another PPO config"):
+        train_ppo(config.model_copy(update={"seed": 5}), out, resume=True, progress=False)
