@@ -214,3 +214,21 @@ def test_evaluate_mixed_with_ten_humans_plays_ten(tmp_path):
     assert main(["evaluate", "--preset", "mixed", "--humans", "10", "--episodes", "30", "--out", str(tmp_path), "-q"]) == 0
     counts = [load_record(p).human_radius.shape[0] for p in (tmp_path / "episodes").glob("*.npz")]
     assert len(counts) == 30 and max(counts) == 10
+
+
+def test_train_and_evaluate_ppo_group_from_the_command_line(tmp_path):
+    import json
+
+    from crowdnav.cli.main import main
+
+    run = tmp_path / "run"
+    assert main(["train", "--policy", "ppo_group", "--preset", "smoke", "--out", str(run), "-q"]) == 0
+    assert {"model.pt", "checkpoint.zip", "checkpoint.json", "metrics.csv", "train_config.yaml"} <= {
+        p.name for p in run.iterdir()}
+    assert main(["train", "--policy", "ppo_group", "--preset", "smoke", "--out", str(run), "-q"]) == 2  # no --resume
+    out = tmp_path / "eval"
+    assert main(["evaluate", "--policy", "ppo_group", "--model", str(run), "--preset", "group_strict",
+                 "--episodes", "10", "--out", str(out), "-q"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["episodes"] == 10 and 0.0 <= summary["intrusion_rate"] <= 1.0
+    assert "intrusions" in (out / "episodes.csv").read_text().splitlines()[0]

@@ -85,3 +85,11 @@ def test_group_observation_through_the_env():
     assert obs["group_mask"].sum() == len(groups) + lone
     first = s.human_group[0] == groups[0]
     np.testing.assert_allclose(obs["groups"][0, 0:2], s.human_position[0, first].mean(axis=0))
+
+
+def test_drawn_outline_lies_on_the_hull():
+    from crowdnav.sim.groups import hull_outline
+
+    centres, radii = np.array([[0.0, 0.0], [3.0, 1.0], [1.0, 2.5]]), np.array([0.3, 0.5, 0.4])
+    for x, y in hull_outline(centres, radii, points=90):
+        assert hull_signed_distance(x, y, centres[:, 0].copy(), centres[:, 1].copy(), radii, 3) == pytest.approx(0.0, abs=1e-9)

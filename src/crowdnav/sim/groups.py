@@ -150,3 +150,19 @@ def reduce_groups(human_position, human_velocity, human_radius, human_group, hum
                 out[b, entry, 4] = human_radius[b, i]
                 out_mask[b, entry] = True
                 entry += 1
+
+
+def hull_outline(centres: np.ndarray, radii: np.ndarray, points: int = 72) -> np.ndarray:
+    """(points, 2) boundary of the hull of discs (centres (m, 2), radii (m,)), for drawing: in each
+    direction u, the support point c_k + r_k u of the disc that reaches farthest."""
+    angles = np.linspace(0.0, 2 * np.pi, points, endpoint=False)
+    u = np.stack([np.cos(angles), np.sin(angles)], axis=1)  # (P, 2)
+    k = np.argmax(u @ centres.T + radii[None], axis=1)
+    return centres[k] + radii[k, None] * u
+
+
+def group_members(human_group: np.ndarray) -> list[np.ndarray]:
+    """Indices of the members of each group with at least two members, in ascending group id."""
+    ids = [g for g in np.unique(human_group) if g >= 0]
+    members = [np.flatnonzero(human_group == g) for g in ids]
+    return [m for m in members if len(m) >= 2]

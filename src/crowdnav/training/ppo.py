@@ -65,9 +65,9 @@ class PPOConfig(BaseModel):
     reward: dict[str, Any] = {"type": "progress"}  # the training reward (validation reports the preset's)
     action_type: Literal["discrete", "continuous"] = "discrete"
     seed: int = 0
-    num_envs: PositiveInt = 32
-    total_steps: PositiveInt = 1_000_000
-    n_steps: PositiveInt = 128  # rollout length per env between updates
+    num_envs: PositiveInt = 64
+    total_steps: PositiveInt = 1_500_000
+    n_steps: PositiveInt = 64  # rollout length per env between updates (64 x 64 = 4096 steps per update)
     batch_size: PositiveInt = 1024
     n_epochs: PositiveInt = 4
     learning_rate: PositiveFloat = 3e-4
@@ -101,7 +101,7 @@ RELAXED = {"termination": {"type": "groups", "intrusion": "ignore"}}
 PPO_PRESETS: dict[str, dict[str, Any]] = {
     "default": {},
     # Relaxed (intrusions only measured) for the first half of the steps, then strict.
-    "curriculum": {"curriculum": [{"name": "relaxed", "env_overrides": RELAXED, "max_steps": 500_000}]},
+    "curriculum": {"curriculum": [{"name": "relaxed", "env_overrides": RELAXED, "max_steps": 750_000}]},
     "smoke": {"num_envs": 8, "total_steps": 2048, "n_steps": 64, "batch_size": 256, "n_epochs": 2,
               "val_every_steps": 1024, "val_episodes": 10},
 }

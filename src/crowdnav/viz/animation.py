@@ -13,7 +13,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 
 from crowdnav.sim.record import EpisodeRecord
-from crowdnav.viz.style import ROBOT_COLOR, draw_scene, human_colors
+from crowdnav.viz.style import ROBOT_COLOR, draw_scene, group_spaces, human_colors, move_group_spaces
 
 
 def find_ffmpeg() -> str | None:
@@ -48,6 +48,7 @@ def animate(record: EpisodeRecord, path: str | Path, fps: float | None = None,
     ax = fig.subplots()
     draw_scene(ax, record)
     colors = human_colors(record)
+    spaces = group_spaces(ax, record, 0)
     humans = [ax.add_patch(Circle(record.human_position[0, i], record.human_radius[i], color=c, alpha=0.8))
               for i, c in enumerate(colors)]
     labels = [ax.text(*record.human_position[0, i], str(i), fontsize=7, ha="center", va="center", color="white")
@@ -75,8 +76,9 @@ def animate(record: EpisodeRecord, path: str | Path, fps: float | None = None,
                 labels[i].set_text(f"{attention[k, i]:.2f}")
                 disc.set_alpha(0.3 + 0.7 * attention[k, i] / max(attention[k].max(), 1e-9))
         robot.center = record.robot_position[t]
+        move_group_spaces(spaces, record, t)
         clock.set_text(f"t = {t * record.time_step:.2f} s")
-        artists = [*humans, *labels, robot, clock]
+        artists = [*spaces, *humans, *labels, robot, clock]
         if dots is not None and last >= 0:
             dots.set_array(action_scores[k])
             dots.set_clim(action_scores[k].min(), action_scores[k].max())

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 from matplotlib import colormaps
+from matplotlib.patches import Polygon
 
+from crowdnav.sim.groups import group_members, hull_outline
 from crowdnav.sim.record import EpisodeRecord
 
 ROBOT_COLOR = "#d62728"
@@ -48,3 +50,19 @@ def draw_scene(ax, record: EpisodeRecord) -> None:
     for wx1, wy1, wx2, wy2 in record.walls:
         ax.plot([wx1, wx2], [wy1, wy2], color=WALL_COLOR, linewidth=4, solid_capstyle="round")
     ax.plot(*record.robot_goal, marker="*", markersize=16, color=GOAL_COLOR, linestyle="none", label="goal")
+
+
+def group_spaces(ax, record: EpisodeRecord, frame: int, alpha: float = 0.15) -> list[Polygon]:
+    """Draw each walking group's space (the hull of its members' discs) at `frame`; returns the
+    patches so that an animation can move them (`move_group_spaces`)."""
+    colors = human_colors(record)
+    patches = []
+    for members in group_members(record.human_group):
+        outline = hull_outline(record.human_position[frame, members], record.human_radius[members])
+        patches.append(ax.add_patch(Polygon(outline, closed=True, color=colors[members[0]], alpha=alpha, linewidth=0)))
+    return patches
+
+
+def move_group_spaces(patches: list[Polygon], record: EpisodeRecord, frame: int) -> None:
+    for patch, members in zip(patches, group_members(record.human_group)):
+        patch.set_xy(hull_outline(record.human_position[frame, members], record.human_radius[members]))

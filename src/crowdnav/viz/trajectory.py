@@ -9,7 +9,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 
 from crowdnav.sim.record import EpisodeRecord
-from crowdnav.viz.style import ROBOT_COLOR, draw_scene, human_colors
+from crowdnav.viz.style import ROBOT_COLOR, draw_scene, group_spaces, human_colors
 
 
 def plot_trajectories(record: EpisodeRecord, path: str | Path, stamp_every: float = 2.0) -> Path:
@@ -21,6 +21,8 @@ def plot_trajectories(record: EpisodeRecord, path: str | Path, stamp_every: floa
     draw_scene(ax, record)
     every = max(1, round(stamp_every / record.time_step))
     stamps = range(0, record.robot_position.shape[0], every)
+    for t in stamps:  # the walking groups' spaces at the stamped times
+        group_spaces(ax, record, t, alpha=0.08)
     for i, color in enumerate(human_colors(record)):
         track = record.human_position[:, i]
         ax.plot(track[:, 0], track[:, 1], color=color, linewidth=1, alpha=0.8)
