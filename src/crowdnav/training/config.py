@@ -50,6 +50,9 @@ class TrainConfig(BaseModel):
     val_episodes: PositiveInt = 100
     envs: PositiveInt = 10  # episodes played in lockstep per rollout
     checkpoint_every_episodes: PositiveInt = 500
+    # Torch's intra-op threads while training. Results depend on it (float sums split differently),
+    # and one thread is also the fastest on a loaded 2-core machine; every documented run used 1.
+    torch_threads: PositiveInt = 1
 
     @model_validator(mode="after")
     def _map_layout_needs_maps(self) -> TrainConfig:

@@ -245,7 +245,6 @@ def train_ppo(config: PPOConfig, out_dir: str | Path, resume: bool = False, prog
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    torch.set_num_threads(config.torch_threads)
     state_path, checkpoint = out / STATE_FILE, out / CHECKPOINT_FILE
     if resume and state_path.exists():
         saved = yaml.safe_load((out / "train_config.yaml").read_text())["ppo_config"]
@@ -274,9 +273,12 @@ def train_ppo(config: PPOConfig, out_dir: str | Path, resume: bool = False, prog
     remaining = config.total_steps - state.steps
     if stop_after is not None:
         remaining = min(remaining, max(0, stop_after - state.steps))
+    threads = torch.get_num_threads()
+    torch.set_num_threads(config.torch_threads)
     try:
         if remaining > 0:
             model.learn(remaining, callback=callback, reset_num_timesteps=False)
     finally:
+        torch.set_num_threads(threads)
         run_log.close()
     return out / MODEL_FILE

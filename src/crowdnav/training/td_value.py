@@ -300,11 +300,14 @@ def train(config: TrainConfig, out_dir: str | Path, resume: bool = False, progre
         raise ValueError(f"{out} already holds a training run: pass --resume to continue it or pick a new --out")
     run_log = RunLog(out, tensorboard)
     write_run_files(out, run)
+    threads = torch.get_num_threads()
+    torch.set_num_threads(config.torch_threads)
     try:
         if run.phase == "il":
             imitation_phase(run, out, run_log, progress)
             save_atomic(run.state_dict(), checkpoint)
         rl_phase(run, out, run_log, progress, stop_after)
     finally:
+        torch.set_num_threads(threads)
         run_log.close()
     return out / MODEL_FILE
