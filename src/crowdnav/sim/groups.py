@@ -58,6 +58,17 @@ def hull_signed_distance(px, py, cx, cy, r, m):
 
 
 @njit(cache=True)
+def _next_group(group, active, last):
+    """The smallest group id above `last` among the active humans of one row (-1 when none)."""
+    gid = -1
+    for i in range(group.shape[0]):
+        g = group[i]
+        if active[i] and g > last and (gid < 0 or g < gid):
+            gid = g
+    return gid
+
+
+@njit(cache=True)
 def group_gaps(robot_position, robot_radius, human_position, human_radius, human_group, human_active, out):
     """Gap (metres) between the robot's disc and each group's space; negative means the disc overlaps it.
 
@@ -73,12 +84,7 @@ def group_gaps(robot_position, robot_radius, human_position, human_radius, human
         column = 0
         last = -1
         while column < out.shape[1]:
-            # The next group id above `last` among this row's active humans.
-            gid = -1
-            for i in range(n):
-                g = human_group[b, i]
-                if human_active[b, i] and g > last and (gid < 0 or g < gid):
-                    gid = g
+            gid = _next_group(human_group[b], human_active[b], last)
             if gid < 0:
                 break
             last = gid
@@ -117,11 +123,7 @@ def reduce_groups(human_position, human_velocity, human_radius, human_group, hum
         entry = 0
         last = -1
         while True:
-            gid = -1
-            for i in range(n):
-                g = human_group[b, i]
-                if human_active[b, i] and g > last and (gid < 0 or g < gid):
-                    gid = g
+            gid = _next_group(human_group[b], human_active[b], last)
             if gid < 0:
                 break
             last = gid

@@ -11,6 +11,7 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
+import torch
 
 
 class Batch(NamedTuple):
@@ -65,8 +66,9 @@ class ReplayMemory:
         return Batch(**{name: getattr(self, name)[idx] for name in self.fields})
 
     def state_dict(self) -> dict:
-        return {k: getattr(self, k) for k in (*self.fields, "size", "next")}
+        """Arrays as torch tensors, so that checkpoints load with torch.load(weights_only=True)."""
+        return {**{k: torch.from_numpy(getattr(self, k)) for k in self.fields}, "size": self.size, "next": self.next}
 
     def load_state_dict(self, state: dict) -> None:
         for k, v in state.items():
-            setattr(self, "reward" if k == "target" else k, v)  # "target": checkpoints before 0.2
+            setattr(self, k, v.numpy() if isinstance(v, torch.Tensor) else v)

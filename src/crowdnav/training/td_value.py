@@ -274,6 +274,15 @@ def rl_phase(run: Run, out: Path, run_log: RunLog, progress: bool, stop_after: i
     bar.close()
 
 
+def read_checkpoint(path: Path) -> dict[str, Any]:
+    """A checkpoint's state (tensors and plain values only: loading never runs code)."""
+    try:
+        return torch.load(path, map_location="cpu", weights_only=True)
+    except Exception as err:  # torch raises many kinds for a corrupt or foreign file
+        raise ValueError(f"{path} is not a readable crowdnav checkpoint ({type(err).__name__}: {err}); "
+                         "checkpoints written before this version cannot be resumed safely") from None
+
+
 def train(config: TrainConfig, out_dir: str | Path, resume: bool = False, progress: bool = True,
           stop_after: int | None = None, tensorboard: bool = False, components: Components | None = None) -> Path:
     """Train a value network into `out_dir` (model.pt, checkpoint.pt, metrics.csv, train_config.yaml).
@@ -294,7 +303,7 @@ def train(config: TrainConfig, out_dir: str | Path, resume: bool = False, progre
     run = Run(config, components)
     checkpoint = out / CHECKPOINT_FILE
     if resume and checkpoint.exists():
-        run.load_state_dict(torch.load(checkpoint, map_location="cpu", weights_only=False))
+        run.load_state_dict(read_checkpoint(checkpoint))
         log.info("resumed %s at %d RL episodes", out, run.episodes)
     elif checkpoint.exists() or (out / "metrics.csv").exists():
         raise ValueError(f"{out} already holds a training run: pass --resume to continue it or pick a new --out")
