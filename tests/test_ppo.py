@@ -87,3 +87,29 @@ def test_curriculum_promotes_on_steps_and_resume_continues(tmp_path):
     assert state.steps >= 4096 and state.stage == 2
     with pytest.raises(ValueError, match="another PPO config"):
         train_ppo(config.model_copy(update={"seed": 5}), out, resume=True, progress=False)
+
+
+def test_curriculum_promotes_when_validation_in_the_stage_passes_its_threshold(tmp_path, monkeypatch):
+    import crowdnav.training.ppo as ppo
+
+    calls = []
+
+    def scripted(robot, setting, episodes):  # a stand-in validation: stage success rises 0.2 per call
+        relaxed = setting.termination.intrusion == "ignore"
+        calls.append(relaxed)
+        success = 0.2 * sum(calls) if relaxed else 0.0
+        return {"val_success": success, "val_collision": 0.0, "val_intrusion": 0.0, "val_timeout": 1.0 - success,
+                "val_time_to_goal": float("nan"), "val_return": 0.0}
+
+    monkeypatch.setattr(ppo, "validate", scripted)
+    stage = {"name": "relaxed", "env_overrides": {"termination": {"type": "groups", "intrusion": "ignore"}},
+             "promote_success": 0.5}
+    config = load_ppo_config("smoke", "ppo_group", {"curriculum": [stage], "total_steps": 4096, "val_every_steps": 512})
+    train_ppo(config, tmp_path, progress=False)
+    rows = [line.split(",") for line in (tmp_path / "metrics.csv").read_text().splitlines()[1:]]
+    stages = [r[2] for r in rows]
+    stage_success = [r[-2] for r in rows]
+    # Promoted at the third validation (0.6 >= 0.5), strict from then on, never validated relaxed again.
+    assert stages[:3] == ["relaxed"] * 3 and set(stages[3:]) == {"target"}
+    assert [float(s) for s in stage_success[:3]] == pytest.approx([0.2, 0.4, 0.6])
+    assert all(s == "" for s in stage_success[3:])

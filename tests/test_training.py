@@ -93,3 +93,17 @@ def test_the_local_map_layout_travels_with_the_model(tmp_path):
     assert network.local_map == "crowdnav" and info["train_config"]["local_map_layout"] == "crowdnav"
     with pytest.raises(ConfigError, match="lm_sarl only"):
         load_train_config("smoke", "sarl", {"local_map_layout": "crowdnav"})
+
+
+def test_training_leaves_torch_global_rng_alone(tmp_path):
+    torch.manual_seed(1234)
+    before = torch.get_rng_state()
+    config = load_train_config("smoke", "sarl", {"il_episodes": 5, "rl_episodes": 0})
+    train(config, tmp_path, progress=False)
+    assert torch.equal(torch.get_rng_state(), before)
+    # and the network still comes out the same for the same seed
+    a = torch.load(tmp_path / CHECKPOINT_FILE, weights_only=True)["network"]
+    torch.manual_seed(99)
+    train(config, tmp_path / "again", progress=False)
+    b = torch.load(tmp_path / "again" / CHECKPOINT_FILE, weights_only=True)["network"]
+    assert all(torch.equal(a[k], b[k]) for k in a)
