@@ -47,7 +47,7 @@ def test_evaluate_bad_input_is_one_clear_message(capsys):
     err = capsys.readouterr().err
     assert "scenario.num_humans" in err and "Traceback" not in err
     assert main(["evaluate", "--episodes", "600"]) == 2
-    assert "exceeds the test split's 500 cases" in capsys.readouterr().err
+    assert "600 episodes exceed the test split's 500 cases" in capsys.readouterr().err
 
 
 def test_render_writes_png_and_animation(tmp_path):
@@ -232,3 +232,11 @@ def test_train_and_evaluate_ppo_group_from_the_command_line(tmp_path):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["episodes"] == 10 and 0.0 <= summary["intrusion_rate"] <= 1.0
     assert "intrusions" in (out / "episodes.csv").read_text().splitlines()[0]
+
+
+def test_evaluate_into_an_earlier_run_keeps_no_stale_records(tmp_path):
+    from crowdnav.cli.main import main
+
+    assert main(["evaluate", "--episodes", "5", "--out", str(tmp_path), "-q"]) == 0
+    assert main(["evaluate", "--policy", "linear", "--episodes", "2", "--out", str(tmp_path), "-q"]) == 0
+    assert sorted(p.name for p in (tmp_path / "episodes").iterdir()) == ["episode_100.npz", "episode_101.npz"]

@@ -18,14 +18,10 @@ def _fail(message: str) -> int:
 
 
 def cmd_evaluate(args: argparse.Namespace) -> int:
-    from crowdnav.evaluation.artifacts import write_csv_atomic, write_json_atomic, write_run_metadata
-    from crowdnav.envs.rollout import run_episodes
-    from crowdnav.evaluation.summary import format_table, summarize, summary_json
+    from crowdnav.evaluation.evaluate import evaluate, split_seeds, write_evaluation
+    from crowdnav.evaluation.summary import format_table
     from crowdnav.policies import make_policy
-    from crowdnav.presets import ConfigError, load_preset, parse_override
-    from crowdnav.sim.metrics import episode_metrics
-    from crowdnav.sim.record import save_record
-    from crowdnav.sim.splits import case_seed, split_size
+    from crowdnav.presets import load_preset, parse_override
 
     try:
         overrides = dict(parse_override(text) for text in args.set)
@@ -36,68 +32,33 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
         if args.scenario is not None:
             overrides["scenario.name"] = args.scenario
         config = load_preset(args.preset, overrides)
-        size = split_size(config.splits, args.split)
-        episodes = args.episodes if args.episodes is not None else (size or 500)
-        if episodes < 1:
-            raise ConfigError(f"--episodes must be at least 1, got {episodes}")
-        if size is not None and episodes > size:
-            raise ConfigError(f"--episodes {episodes} exceeds the {args.split} split's {size} cases")
-        seeds = [case_seed(config.splits, args.split, k) for k in range(episodes)]
+        seeds = split_seeds(config, args.split, args.episodes)
         policy = make_policy(args.policy, config, args.safety_space, args.model, args.lookahead)  # fails fast
-    except ValueError as err:
+        result = evaluate(config, policy, seeds, batch_size=args.batch_size, progress=not args.quiet)
+    except ValueError as err:  # also a crowd that does not fit its scenario
         return _fail(str(err))
-
-    if args.batch_size < 1:
-        return _fail(f"--batch-size must be at least 1, got {args.batch_size}")
-    try:
-        records = run_episodes(config, lambda: policy, seeds, batch_size=args.batch_size, progress=not args.quiet)
-    except ValueError as err:  # e.g. a crowd that does not fit its scenario
-        return _fail(str(err))
-    metrics = [episode_metrics(r, config.gamma, config.discomfort_dist) for r in records]
-    summary = summarize(metrics)
     visibility = "visible" if config.robot.visible else "invisible"
     title = (f"{args.policy} on {args.preset} ({config.scenario.name}, {config.scenario.num_humans} humans, "
              f"{visibility} robot), {args.split} split")
-    print(format_table(summary, title))
+    print(format_table(result.summary, title))
     if args.out:
         out = Path(args.out)
-        result = summary_json(summary)
-        result.update(policy=args.policy, preset=args.preset, split=args.split)
-        write_json_atomic(out / "summary.json", result)
-        write_csv_atomic(out / "episodes.csv", [
-            {"seed": r.seed, "outcome": m.outcome, "time": m.time,
-             "discounted_return": m.discounted_return, "discomfort_steps": m.discomfort_steps,
-             "steps": m.steps, "path_length": m.path_length, "min_gap": m.min_gap, "intrusions": m.intrusions,
-             "intrusion_steps": m.intrusion_steps, "human_speed": m.human_speed}
-            for r, m in zip(records, metrics)])
-        (out / "episodes").mkdir(parents=True, exist_ok=True)
-        for r in records:
-            save_record(r, out / "episodes" / f"episode_{r.seed}.npz")
-        write_run_metadata(out, config, {"command": "evaluate", "policy": args.policy, "split": args.split,
-                                         "episodes": episodes, "safety_space": args.safety_space,
-                                         "model": args.model, "lookahead": getattr(getattr(policy, "transition", None), "name", None)})
-        print(f"wrote {out / 'summary.json'}, {out / 'episodes.csv'} and {len(records)} records in {out / 'episodes'}")
+        write_evaluation(out, result, config, {
+            "policy": args.policy, "preset": args.preset, "split": args.split, "episodes": len(seeds),
+            "safety_space": args.safety_space, "model": args.model,
+            "lookahead": getattr(getattr(policy, "transition", None), "name", None)})
+        print(f"wrote {out / 'summary.json'}, {out / 'episodes.csv'} and {len(seeds)} records in {out / 'episodes'}")
     return 0
 
 
 def cmd_train(args: argparse.Namespace) -> int:
-    from crowdnav.policies import PPO_NAMES
     from crowdnav.presets import parse_override
+    from crowdnav.training.run import train_policy
 
     try:
         overrides = dict(parse_override(text) for text in args.set)
-        if args.policy in PPO_NAMES:
-            from crowdnav.training.ppo import load_ppo_config, train_ppo
-
-            config = load_ppo_config(args.preset or "default", args.policy, overrides)
-            model = train_ppo(config, args.out, resume=args.resume, progress=not args.quiet,
-                              tensorboard=args.tensorboard)
-        else:
-            from crowdnav.training.config import load_train_config
-            from crowdnav.training.td_value import train
-
-            config = load_train_config(args.preset or "paper", args.policy, overrides)
-            model = train(config, args.out, resume=args.resume, progress=not args.quiet, tensorboard=args.tensorboard)
+        model = train_policy(args.policy, args.preset, overrides, args.out, resume=args.resume,
+                             progress=not args.quiet, tensorboard=args.tensorboard)
     except ValueError as err:
         return _fail(str(err))
     print(f"wrote {model} (best on validation), {Path(args.out) / 'metrics.csv'} and the checkpoint")

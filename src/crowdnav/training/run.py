@@ -1,0 +1,24 @@
+"""Train any learned robot by name: value networks (imitation + TD) or PPO."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from crowdnav.policies import PPO_NAMES
+
+
+def train_policy(policy: str, preset: str | None, overrides: dict[str, Any], out: str | Path, resume: bool = False,
+                 progress: bool = True, tensorboard: bool = False) -> Path:
+    """Train `policy` with a training preset (value networks: paper by default; PPO: default) and
+    dotted-key `overrides` into `out`; returns the best model's path."""
+    if policy in PPO_NAMES:
+        from crowdnav.training.ppo import load_ppo_config, train_ppo  # Stable-Baselines3 only when asked for
+
+        return train_ppo(load_ppo_config(preset or "default", policy, overrides), out, resume=resume,
+                         progress=progress, tensorboard=tensorboard)
+    from crowdnav.training.config import load_train_config
+    from crowdnav.training.td_value import train
+
+    return train(load_train_config(preset or "paper", policy, overrides), out, resume=resume, progress=progress,
+                 tensorboard=tensorboard)
