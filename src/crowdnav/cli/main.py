@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import logging
+import os
 import sys
 from pathlib import Path
 
@@ -62,6 +63,20 @@ def cmd_train(args: argparse.Namespace) -> int:
     except ValueError as err:
         return _fail(str(err))
     print(f"wrote {model} (best on validation), {Path(args.out) / 'metrics.csv'} and the checkpoint")
+    return 0
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    from crowdnav.sweeps import SweepSpecError, load_spec, run_sweep
+
+    if args.workers < 1:
+        return _fail(f"--workers must be at least 1, got {args.workers}")
+    try:
+        spec = load_spec(args.spec)
+        results = run_sweep(spec, args.out, workers=args.workers, ray_address=args.ray, progress=not args.quiet)
+    except SweepSpecError as err:
+        return _fail(str(err))
+    print(f"wrote {results}, {results.parent / 'summary.md'} and {results.parent / 'success_rate.png'}")
     return 0
 
 
@@ -181,6 +196,14 @@ def build_parser() -> argparse.ArgumentParser:
                     help="also log to --out/tensorboard (needs: pip install 'crowdnav[tensorboard]')")
     tr.add_argument("-q", "--quiet", action="store_true", help="no progress bars")
     tr.set_defaults(func=cmd_train)
+
+    sw = sub.add_parser("sweep", help="run a grid of train/evaluate cells (local processes or a Ray cluster)")
+    sw.add_argument("spec", help="sweep spec (YAML); see crowdnav.sweeps.spec")
+    sw.add_argument("--out", required=True, help="sweep directory; rerunning skips finished cells")
+    sw.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="local worker processes (default: cores)")
+    sw.add_argument("--ray", default=None, metavar="ADDRESS", help="run cells as Ray tasks: 'auto' or HOST:PORT")
+    sw.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    sw.set_defaults(func=cmd_sweep)
 
     sim = sub.add_parser("simulate", help="replay one episode described in a YAML or JSON scenario file")
     sim.add_argument("file")

@@ -1,0 +1,92 @@
+"""One cell of a sweep: train (if the spec says so), evaluate, and write result.json last."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+from pathlib import Path
+from typing import Any
+
+from crowdnav.evaluation.artifacts import write_json_atomic
+from crowdnav.evaluation.evaluate import evaluate, split_seeds, write_evaluation
+from crowdnav.policies import make_policy
+from crowdnav.presets import load_preset
+from crowdnav.sweeps.spec import SweepSpec
+
+RESULT_FILE = "result.json"  # written last: a cell holding it is finished
+RUNNING_FILE = "running.pid"  # the pid of the process running the cell
+
+
+def settings(spec: SweepSpec, params: dict[str, Any]) -> tuple[str, dict[str, Any], dict[str, Any], dict[str, Any]]:
+    """(policy, training overrides, setting overrides for training, setting overrides for evaluation)."""
+    policy = params.get("policy", spec.policy)
+    train = dict(spec.train.set) if spec.train else {}
+    env = {k.removeprefix("env."): v for k, v in params.items() if k.startswith("env.")}
+    evaluation = {**spec.evaluate.set, **env, **{k.removeprefix("eval."): v for k, v in params.items()
+                                                  if k.startswith("eval.")}}
+    train.update({k.removeprefix("train."): v for k, v in params.items() if k.startswith("train.")})
+    if "seed" in params:
+        train["seed"] = params["seed"]
+    return policy, train, env, evaluation
+
+
+def check_cell(spec: SweepSpec, params: dict[str, Any]) -> None:
+    """Validate a cell's configs without running anything (raises ValueError naming the field)."""
+    from crowdnav.policies import PPO_NAMES
+
+    policy, train, env, evaluation = settings(spec, params)
+    load_preset(spec.evaluate.preset, evaluation)
+    if spec.train is not None:
+        if policy in PPO_NAMES:
+            from crowdnav.training.ppo import load_ppo_config
+
+            load_ppo_config(spec.train.preset or "default", policy, {**train, **_env_overrides(train, env)})
+        else:
+            from crowdnav.training.config import load_train_config
+
+            load_train_config(spec.train.preset or "paper", policy, {**train, **_env_overrides(train, env)})
+
+
+def _env_overrides(train: dict[str, Any], env: dict[str, Any]) -> dict[str, Any]:
+    return {"env_overrides": {**train.get("env_overrides", {}), **env}} if env else {}
+
+
+def run_cell(spec_json: str, params: dict[str, Any], cell_dir: str) -> dict[str, Any]:
+    """Run one cell into `cell_dir` and return its results row (parameters and metrics).
+
+    An unfinished earlier attempt is discarded and the cell redone from scratch, so that a cell's
+    results never depend on where or how often it ran.
+    """
+    import torch
+
+    from crowdnav.training.run import train_policy
+
+    torch.set_num_threads(1)  # the same float results in every worker
+    spec = SweepSpec.model_validate_json(spec_json)
+    out = Path(cell_dir)
+    if out.exists():
+        shutil.rmtree(out)
+    out.mkdir(parents=True)
+    (out / RUNNING_FILE).write_text(str(os.getpid()))
+    (out / "params.json").write_text(json.dumps(params, indent=2, default=str))
+    policy, train, env, evaluation = settings(spec, params)
+    model = None
+    if spec.train is not None:
+        model = train_policy(policy, spec.train.preset, {**train, **_env_overrides(train, env)}, out / "train",
+                             progress=False)
+    config = load_preset(spec.evaluate.preset, evaluation)
+    robot = make_policy(policy, config, model=model)
+    result = evaluate(config, robot, split_seeds(config, spec.evaluate.split, spec.evaluate.episodes), progress=False)
+    write_evaluation(out / "eval", result, config, {"policy": policy, "preset": spec.evaluate.preset,
+                                                    "split": spec.evaluate.split})
+    summary = json.loads((out / "eval" / "summary.json").read_text())
+    row = {**params, **{k: v for k, v in summary.items() if isinstance(v, (int, float)) or v is None}}
+    write_json_atomic(out / RESULT_FILE, row)
+    (out / RUNNING_FILE).unlink()
+    return row
+
+
+def finished_row(cell_dir: Path) -> dict[str, Any] | None:
+    path = cell_dir / RESULT_FILE
+    return json.loads(path.read_text()) if path.exists() else None

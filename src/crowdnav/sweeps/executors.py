@@ -1,0 +1,66 @@
+"""Where cells run: in this process, on local worker processes, or as Ray tasks on a cluster.
+
+Each executor takes jobs (spec JSON, cell parameters, cell directory) and calls `on_done(index,
+row)` as cells finish; a worker that dies has its cell run again (up to `retries` more times).
+"""
+
+from __future__ import annotations
+
+import logging
+import multiprocessing
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from typing import Any, Callable
+
+from crowdnav.sweeps.cell import run_cell
+
+log = logging.getLogger(__name__)
+Job = tuple[str, dict[str, Any], str]
+OnDone = Callable[[int, dict[str, Any]], None]
+
+
+def run_serial(jobs: list[Job], on_done: OnDone) -> None:
+    for index, job in enumerate(jobs):
+        on_done(index, run_cell(*job))
+
+
+def run_processes(jobs: list[Job], workers: int, on_done: OnDone, retries: int = 2) -> None:
+    """A pool of `workers` processes; if one dies, the pool is rebuilt and its unfinished cells rerun."""
+    pending = dict(enumerate(jobs))
+    attempts = {index: 0 for index in pending}
+    while pending:
+        with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+            futures = {pool.submit(run_cell, *job): index for index, job in pending.items()}
+            try:
+                while futures:
+                    done, _ = wait(futures, return_when=FIRST_COMPLETED)
+                    for future in done:
+                        index = futures.pop(future)
+                        row = future.result()
+                        del pending[index]
+                        on_done(index, row)
+            except BrokenProcessPool:
+                log.warning("a worker process died; rerunning its unfinished cells")
+                for index in pending:
+                    attempts[index] += 1
+                    if attempts[index] > retries:
+                        raise RuntimeError(f"cell {jobs[index][2]} failed {attempts[index]} times: its worker died") from None
+
+
+def run_ray(jobs: list[Job], address: str, on_done: OnDone, retries: int = 2) -> None:
+    """Ray tasks on the cluster at `address` ("auto": the one this machine belongs to); Ray reruns
+    a task whose worker died (`max_retries`)."""
+    try:
+        import ray
+    except ImportError:
+        raise ValueError("--ray needs the ray package: pip install 'crowdnav[ray]'") from None
+    ray.init(address=address, ignore_reinit_error=True, log_to_driver=False)
+    task = ray.remote(max_retries=retries, num_cpus=1)(run_cell)
+    refs = {task.remote(*job): index for index, job in enumerate(jobs)}
+    try:
+        while refs:
+            done, _ = ray.wait(list(refs), num_returns=1)
+            for ref in done:
+                on_done(refs.pop(ref), ray.get(ref))
+    finally:
+        ray.shutdown()

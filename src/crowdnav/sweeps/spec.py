@@ -1,0 +1,104 @@
+"""What a sweep runs: a base command and the cells (a grid and/or a list of parameter sets).
+
+    policy: ppo_group
+    train: {preset: smoke, set: {total_steps: 4096}}     # leave out to evaluate only
+    evaluate: {preset: group_strict, episodes: 100}
+    grid: {seed: [0, 1, 2], env.scenario.num_humans: [5, 10]}
+    cells: [{policy: sarl}]                             # more cells, after the grid's
+
+Cell parameters: `policy`; `seed` (the training seed); `train.KEY` (a training-config field);
+`env.KEY` (a setting field, for training and evaluation alike); `eval.KEY` (a setting field for the
+evaluation only).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+import re
+from pathlib import Path
+from typing import Any
+
+import yaml
+from pydantic import BaseModel, ConfigDict, PositiveInt, ValidationError
+
+PARAM_PREFIXES = ("train.", "env.", "eval.")
+
+
+class SweepSpecError(ValueError):
+    """A sweep spec that cannot be run."""
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class TrainStep(_Strict):
+    preset: str | None = None  # the training preset (value networks: paper; PPO: default)
+    set: dict[str, Any] = {}
+
+
+class EvaluateStep(_Strict):
+    preset: str = "crowdnav"
+    split: str = "test"
+    episodes: PositiveInt | None = 100
+    set: dict[str, Any] = {}
+
+
+class SweepSpec(_Strict):
+    policy: str = "orca"
+    train: TrainStep | None = None
+    evaluate: EvaluateStep = EvaluateStep()
+    grid: dict[str, list[Any]] = {}
+    cells: list[dict[str, Any]] = []
+
+    def expand(self) -> list[dict[str, Any]]:
+        """The parameter sets of every cell: the grid's product, then the listed cells."""
+        for key, values in self.grid.items():
+            check_param(key)
+            if not values:
+                raise SweepSpecError(f"grid.{key}: an empty list gives no cells")
+        product = [dict(zip(self.grid, values)) for values in itertools.product(*self.grid.values())] if self.grid else []
+        for cell in self.cells:
+            for key in cell:
+                check_param(key)
+        cells = product + [dict(c) for c in self.cells]
+        if not cells:
+            raise SweepSpecError("the sweep has no cells: give a non-empty grid or cells")
+        ids = [cell_id(c) for c in cells]
+        if len(set(ids)) != len(ids):
+            raise SweepSpecError("two cells have the same parameters")
+        return cells
+
+
+def check_param(key: str) -> None:
+    if key not in ("policy", "seed") and not key.startswith(PARAM_PREFIXES):
+        raise SweepSpecError(f"unknown cell parameter {key!r}: use policy, seed, train.KEY, env.KEY or eval.KEY")
+
+
+def cell_id(params: dict[str, Any]) -> str:
+    """A directory name for a cell: readable parameters and a hash that keeps them apart."""
+    text = json.dumps(params, sort_keys=True, default=str)
+    readable = re.sub(r"[^A-Za-z0-9._=-]+", "_", "_".join(f"{k.split('.')[-1]}={v}" for k, v in params.items()))
+    return f"{readable[:60]}-{hashlib.sha1(text.encode()).hexdigest()[:8]}"
+
+
+def load_spec(path: str | Path) -> SweepSpec:
+    """Read and validate a sweep spec (YAML or JSON); every problem is one SweepSpecError."""
+    path = Path(path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except OSError as err:
+        raise SweepSpecError(f"cannot read sweep spec {path}: {err.strerror}") from None
+    except yaml.YAMLError as err:
+        raise SweepSpecError(f"{path} is not valid YAML: {err}") from None
+    if not isinstance(data, dict):
+        raise SweepSpecError(f"{path}: expected a mapping of fields at the top level")
+    try:
+        spec = SweepSpec.model_validate(data)
+    except ValidationError as err:
+        problems = "; ".join(f"{'.'.join(str(p) for p in e['loc'])}: {e['msg']}" for e in err.errors())
+        raise SweepSpecError(f"{path}: {problems}") from None
+    spec.expand()
+    return spec

@@ -1,0 +1,107 @@
+"""Run a sweep: expand its cells, skip the finished ones, run the rest, then aggregate.
+
+DIR/spec.yaml (the spec as run), DIR/cells/<cell>/ (each cell's training run, evaluation and
+result.json), DIR/results.csv (one row per cell: its parameters and every evaluation metric),
+DIR/summary.md (means and 95% intervals over seeds) and DIR/success_rate.png.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+from tqdm.auto import tqdm
+
+from crowdnav.evaluation.artifacts import write_csv_atomic, write_text_atomic
+from crowdnav.sweeps.cell import check_cell, finished_row
+from crowdnav.sweeps.executors import run_processes, run_ray, run_serial
+from crowdnav.sweeps.spec import SweepSpec, SweepSpecError, cell_id
+from crowdnav.viz.bars import bar_chart
+
+SEED_PARAMS = ("seed", "train.seed")  # cells that differ only in these are seeds of one setting
+SUMMARY_METRICS = ("success_rate", "collision_rate", "timeout_rate", "intrusion_rate", "time_to_goal",
+                   "discounted_return")
+T_975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306, 9: 2.262}
+
+
+def run_sweep(spec: SweepSpec, out: str | Path, workers: int = 1, ray_address: str | None = None,
+              progress: bool = True) -> Path:
+    """Run every unfinished cell (serially with workers=1, else on `workers` processes, or on Ray
+    at `ray_address`) and write the aggregates; returns DIR/results.csv."""
+    out = Path(out)
+    cells = spec.expand()
+    for params in cells:  # every cell's configs are checked before any cell runs
+        try:
+            check_cell(spec, params)
+        except ValueError as err:
+            raise SweepSpecError(f"cell {params}: {err}") from None
+    out.mkdir(parents=True, exist_ok=True)
+    spec_file = out / "spec.yaml"
+    text = yaml.safe_dump(spec.model_dump(mode="json"), sort_keys=False)
+    if spec_file.exists() and spec_file.read_text() != text:
+        raise SweepSpecError(f"{out} holds a sweep of another spec: pick a new --out")
+    write_text_atomic(spec_file, text)
+    dirs = [out / "cells" / cell_id(params) for params in cells]
+    rows: list[dict[str, Any] | None] = [finished_row(d) for d in dirs]
+    todo = [i for i, row in enumerate(rows) if row is None]
+    jobs = [(spec.model_dump_json(), cells[i], str(dirs[i])) for i in todo]
+    with tqdm(total=len(cells), initial=len(cells) - len(todo), desc="cells", unit="cell", disable=not progress) as bar:
+        def on_done(index: int, row: dict[str, Any]) -> None:
+            rows[todo[index]] = row
+            bar.update(1)
+
+        if ray_address is not None:
+            run_ray(jobs, ray_address, on_done)
+        elif workers > 1:
+            run_processes(jobs, workers, on_done)
+        else:
+            run_serial(jobs, on_done)
+    finished = [row for row in rows if row is not None]
+    params = list(dict.fromkeys(k for c in cells for k in c))
+    write_csv_atomic(out / "results.csv", [{**{k: row.get(k, "") for k in params},
+                                            **{k: v for k, v in row.items() if k not in params}} for row in finished])
+    groups = summarize_seeds(finished, params)
+    write_text_atomic(out / "summary.md", summary_markdown(groups, params))
+    labels = [", ".join(f"{k}={v}" for k, v in key) or "all" for key in groups]
+    stats = [mean_interval([r["success_rate"] for r in g if r.get("success_rate") is not None]) for g in groups.values()]
+    bar_chart(labels, [s[0] for s in stats], [s[1] for s in stats], [s[2] for s in stats],
+              "success rate (mean, 95% CI over seeds)", out / "success_rate.png")
+    return out / "results.csv"
+
+
+def summarize_seeds(rows: list[dict[str, Any]], params: list[str]) -> dict[tuple, list[dict[str, Any]]]:
+    """Rows grouped by their parameters other than the seed, in first-seen order."""
+    groups: dict[tuple, list[dict[str, Any]]] = {}
+    for row in rows:
+        key = tuple((k, row.get(k, "")) for k in params if k not in SEED_PARAMS)
+        groups.setdefault(key, []).append(row)
+    return groups
+
+
+def mean_interval(values: list[float]) -> tuple[float, float, float]:
+    """Mean and a 95% Student t interval (the mean alone for fewer than two values)."""
+    values = [v for v in values if v is not None and not math.isnan(v)]
+    if not values:
+        return math.nan, math.nan, math.nan
+    mean = float(np.mean(values))
+    if len(values) < 2:
+        return mean, mean, mean
+    t = T_975.get(len(values) - 1, 1.96)
+    half = t * float(np.std(values, ddof=1)) / math.sqrt(len(values))
+    return mean, mean - half, mean + half
+
+
+def summary_markdown(groups: dict[tuple, list[dict[str, Any]]], params: list[str]) -> str:
+    shown = [k for k in params if k not in SEED_PARAMS]
+    lines = ["| " + " | ".join(shown + ["seeds"] + [m.replace("_", " ") for m in SUMMARY_METRICS]) + " |",
+             "|" + "---|" * (len(shown) + 1 + len(SUMMARY_METRICS))]
+    for key, rows in groups.items():
+        cells = [str(v) for _, v in key] + [str(len(rows))]
+        for metric in SUMMARY_METRICS:
+            mean, low, high = mean_interval([r.get(metric) for r in rows])
+            cells.append("" if math.isnan(mean) else f"{mean:.3f}" if len(rows) < 2 else f"{mean:.3f} [{low:.3f}, {high:.3f}]")
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,142 @@
+"""Sweeps: the same results serially, on local processes and on a real local Ray cluster; a worker
+killed mid-cell; an interrupted sweep resumed; bad specs refused before any cell runs."""
+
+from __future__ import annotations
+
+import os
+import secrets
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import pytest
+import yaml
+
+from crowdnav.cli.main import main
+from crowdnav.sweeps import load_spec, run_sweep
+from crowdnav.sweeps.cell import RESULT_FILE, RUNNING_FILE
+
+SPEC = {"policy": "cadrl", "train": {"preset": "smoke"}, "evaluate": {"preset": "crowdnav", "episodes": 10},
+        "grid": {"seed": [0, 1], "env.scenario.num_humans": [2, 3]}}  # 2 cells x 2 seeds
+
+
+def write_spec(tmp_path: Path, data: dict = SPEC) -> Path:
+    path = tmp_path / "spec.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+@pytest.fixture(scope="module")
+def serial_results(tmp_path_factory) -> str:
+    out = tmp_path_factory.mktemp("serial")
+    results = run_sweep(load_spec(write_spec(out)), out / "sweep", workers=1, progress=False)
+    return results.read_text()
+
+
+@pytest.fixture(scope="module")
+def ray_cluster(tmp_path_factory):
+    """A real Ray head on 127.0.0.1, started here and stopped afterwards."""
+    ray_bin = shutil.which("ray", path=os.path.dirname(sys.executable))
+    assert ray_bin, "the ray extra is installed by the README's test command"
+    token = tmp_path_factory.mktemp("ray") / "token"
+    token.write_text(secrets.token_hex(32))
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    env = {**os.environ, "RAY_AUTH_TOKEN_PATH": str(token)}
+    subprocess.run([ray_bin, "start", "--head", "--node-ip-address=127.0.0.1", f"--port={port}", "--num-cpus=2",
+                    "--include-dashboard=false", "--disable-usage-stats"], env=env, check=True, capture_output=True)
+    previous = os.environ.get("RAY_AUTH_TOKEN_PATH")
+    os.environ["RAY_AUTH_TOKEN_PATH"] = str(token)
+    try:
+        yield f"127.0.0.1:{port}"
+    finally:
+        subprocess.run([ray_bin, "stop", "--force"], env=env, capture_output=True)
+        if previous is None:
+            os.environ.pop("RAY_AUTH_TOKEN_PATH", None)
+        else:
+            os.environ["RAY_AUTH_TOKEN_PATH"] = previous
+
+
+def kill_first_running_cell(out: Path, stop: threading.Event) -> list[int]:
+    """Kill (SIGKILL) the process of the first cell seen running; returns the pids killed."""
+    killed: list[int] = []
+    while not stop.is_set() and not killed:
+        for pid_file in (out / "cells").glob(f"*/{RUNNING_FILE}") if (out / "cells").exists() else []:
+            try:
+                pid = int(pid_file.read_text())
+                os.kill(pid, signal.SIGKILL)
+                killed.append(pid)
+                break
+            except (ValueError, OSError):
+                continue
+        time.sleep(0.05)
+    return killed
+
+
+def run_with_a_kill(spec_path: Path, out: Path, **kwargs) -> tuple[str, list[int]]:
+    stop = threading.Event()
+    killed: list[int] = []
+    killer = threading.Thread(target=lambda: killed.extend(kill_first_running_cell(out, stop)))
+    killer.start()
+    try:
+        results = run_sweep(load_spec(spec_path), out, progress=False, **kwargs)
+    finally:
+        stop.set()
+        killer.join()
+    return results.read_text(), killed
+
+
+@pytest.mark.slow
+def test_local_processes_give_the_serial_results_even_when_a_worker_dies(tmp_path, serial_results):
+    text, killed = run_with_a_kill(write_spec(tmp_path), tmp_path / "sweep", workers=2)
+    assert killed, "no cell was seen running"
+    assert text == serial_results
+    assert (tmp_path / "sweep" / "summary.md").exists() and (tmp_path / "sweep" / "success_rate.png").exists()
+
+
+@pytest.mark.slow
+def test_ray_cluster_gives_the_serial_results_even_when_a_worker_dies(tmp_path, serial_results, ray_cluster):
+    text, killed = run_with_a_kill(write_spec(tmp_path), tmp_path / "killed", ray_address=ray_cluster)
+    assert killed, "no cell was seen running"
+    assert text == serial_results
+
+
+@pytest.mark.slow
+def test_an_interrupted_sweep_resumes_without_recomputing_finished_cells(tmp_path, serial_results):
+    spec, out = write_spec(tmp_path), tmp_path / "sweep"
+    proc = subprocess.Popen([sys.executable, "-m", "crowdnav.cli.main", "sweep", str(spec), "--out", str(out),
+                             "--workers", "1", "-q"])
+    try:
+        deadline = time.time() + 120
+        while not list(out.glob(f"cells/*/{RESULT_FILE}")) and time.time() < deadline:
+            time.sleep(0.1)
+    finally:
+        proc.kill()
+        proc.wait()
+    done = {p: p.stat().st_mtime_ns for p in out.glob(f"cells/*/{RESULT_FILE}")}
+    assert 1 <= len(done) < 4
+    assert main(["sweep", str(spec), "--out", str(out), "--workers", "1", "-q"]) == 0
+    assert {p: p.stat().st_mtime_ns for p in done} == done  # finished cells were not run again
+    assert (out / "results.csv").read_text() == serial_results
+
+
+@pytest.mark.parametrize("text, message", [
+    ("policy: orca\ngrid: {seed: [0]}\nevaluate: {episodes: 5, colour: red}\n", "evaluate.colour: Extra inputs"),
+    ("policy: orca\ngrid: {seed: []}\n", "grid.seed: an empty list gives no cells"),
+    ("policy: orca\ngrid: {seed: [0\n", "is not valid YAML"),
+    ("policy: orca\ngrid: {humans: [3]}\n", "unknown cell parameter 'humans'"),
+    ("policy: orca\ngrid: {env.scenario.num_human: [3]}\n", "scenario.num_human: Extra inputs"),
+])
+def test_bad_specs_are_one_message_before_any_cell_runs(tmp_path, capsys, text, message):
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(text)
+    assert main(["sweep", str(spec), "--out", str(tmp_path / "out"), "-q"]) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err
+    assert not (tmp_path / "out" / "cells").exists()
