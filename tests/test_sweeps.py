@@ -140,3 +140,14 @@ def test_bad_specs_are_one_message_before_any_cell_runs(tmp_path, capsys, text, 
     err = capsys.readouterr().err
     assert message in err and "Traceback" not in err
     assert not (tmp_path / "out" / "cells").exists()
+
+
+def test_grid_bundles_vary_parameters_together():
+    from crowdnav.sweeps.spec import SweepSpec
+
+    spec = SweepSpec(policy="orca", grid={"policy": ["orca", "linear"], "crowd": [
+        {"env.scenario.num_humans": 5, "env.scenario.circle_radius": 4.0},
+        {"env.scenario.num_humans": 20, "env.scenario.circle_radius": 10.0}]})
+    cells = spec.expand()
+    assert len(cells) == 4
+    assert {"policy": "linear", "env.scenario.num_humans": 20, "env.scenario.circle_radius": 10.0} in cells

@@ -8,7 +8,8 @@
 
 Cell parameters: `policy`; `seed` (the training seed); `train.KEY` (a training-config field);
 `env.KEY` (a setting field, for training and evaluation alike); `eval.KEY` (a setting field for the
-evaluation only).
+evaluation only). A grid entry whose values are mappings varies several parameters together:
+`grid: {crowd: [{env.scenario.num_humans: 5, env.scenario.circle_radius: 4}, ...]}`.
 """
 
 from __future__ import annotations
@@ -56,10 +57,20 @@ class SweepSpec(_Strict):
     def expand(self) -> list[dict[str, Any]]:
         """The parameter sets of every cell: the grid's product, then the listed cells."""
         for key, values in self.grid.items():
-            check_param(key)
             if not values:
                 raise SweepSpecError(f"grid.{key}: an empty list gives no cells")
-        product = [dict(zip(self.grid, values)) for values in itertools.product(*self.grid.values())] if self.grid else []
+            bundles = [isinstance(v, dict) for v in values]
+            if any(bundles) and not all(bundles):
+                raise SweepSpecError(f"grid.{key}: give all values as mappings of parameters, or none")
+            for params in values if all(bundles) else [{key: None}]:
+                for name in params:
+                    check_param(name)
+        product = []
+        for values in itertools.product(*self.grid.values()) if self.grid else []:
+            cell: dict[str, Any] = {}
+            for key, value in zip(self.grid, values):
+                cell.update(value if isinstance(value, dict) else {key: value})
+            product.append(cell)
         for cell in self.cells:
             for key in cell:
                 check_param(key)
