@@ -238,5 +238,79 @@ def test_evaluate_into_an_earlier_run_keeps_no_stale_records(tmp_path):
     from crowdnav.cli.main import main
 
     assert main(["evaluate", "--episodes", "5", "--out", str(tmp_path), "-q"]) == 0
-    assert main(["evaluate", "--policy", "linear", "--episodes", "2", "--out", str(tmp_path), "-q"]) == 0
+    assert main(["evaluate", "--policy", "linear", "--episodes", "2", "--out", str(tmp_path), "-q"]) == 2  # taken
+    assert main(["evaluate", "--policy", "linear", "--episodes", "2", "--out", str(tmp_path), "-q",
+                 "--overwrite"]) == 0
     assert sorted(p.name for p in (tmp_path / "episodes").iterdir()) == ["episode_100.npz", "episode_101.npz"]
+
+
+def test_version_and_python_dash_m():
+    import crowdnav
+
+    proc = subprocess.run([sys.executable, "-m", "crowdnav", "--version"], capture_output=True, text=True)
+    assert proc.returncode == 0 and proc.stdout.strip() == f"crowdnav {crowdnav.__version__}"
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--safety-space", "-1"], "--safety-space must be non-negative"),
+    (["--policy", "sarl", "--safety-space", "0.15"], "--safety-space applies to the orca policy only"),
+    (["--policy", "orca", "--model", "x.pt"], "--model applies to learned policies only"),
+    (["--policy", "linear", "--lookahead", "simulator"], "--lookahead applies to the value-network planners"),
+])
+def test_options_that_do_not_apply_are_refused(capsys, argv, message):
+    from crowdnav.cli.main import main
+
+    assert main(["evaluate", "--episodes", "1", "-q", *argv]) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err
+
+
+def test_unusable_output_places_fail_before_any_work(tmp_path, capsys):
+    from crowdnav.cli.main import main
+
+    a_file = tmp_path / "file"
+    a_file.write_text("x")
+    assert main(["evaluate", "--out", str(a_file), "-q"]) == 2
+    assert "is a file" in capsys.readouterr().err
+    scenario = tmp_path / "s.yaml"
+    scenario.write_text("humans: [{position: [0, 0], goal: [1, 1]}]\n")
+    assert main(["simulate", str(scenario), "--steps", "2", "--out", str(tmp_path)]) == 2
+    assert "is a directory" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("content, message", [
+    ("humans: [{position: [.nan, 0], goal: [1, 1]}]\n", "humans.0.position"),
+    ("humans: [{position: [0, 0], goal: [.inf, 1]}]\n", "humans.0.goal"),
+    ("obstacles: [[0, 0, .nan, 1]]\n", "obstacles.0"),
+])
+def test_scenario_files_with_nan_or_inf_are_refused(tmp_path, capsys, content, message):
+    from crowdnav.cli.main import main
+
+    path = tmp_path / "bad.yaml"
+    path.write_text(content)
+    assert main(["simulate", str(path), "--steps", "2", "--out", str(tmp_path / "o.npz")]) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err
+
+
+def test_a_binary_scenario_file_is_refused(tmp_path, capsys):
+    from crowdnav.cli.main import main
+
+    path = tmp_path / "bad.yaml"
+    path.write_bytes(bytes(range(256)))
+    assert main(["simulate", str(path), "--steps", "2", "--out", str(tmp_path / "o.npz")]) == 2
+    assert "is not a text file" in capsys.readouterr().err
+
+
+def test_an_evaluation_without_humans_reports_strict_json(tmp_path):
+    import json
+
+    from crowdnav.cli.main import main
+
+    assert main(["evaluate", "--policy", "sarl", "--humans", "0", "--episodes", "5", "--out", str(tmp_path), "-q"]) == 0
+    text = (tmp_path / "summary.json").read_text()
+    assert "Infinity" not in text and "NaN" not in text
+    summary = json.loads(text)
+    assert summary["min_gap"] is None and summary["discounted_return"] is not None  # no humans: no gap
+    rewards = np.concatenate([np.load(p)["reward"] for p in (tmp_path / "episodes").glob("*.npz")])
+    assert np.isfinite(rewards).all()

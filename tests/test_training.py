@@ -107,3 +107,52 @@ def test_training_leaves_torch_global_rng_alone(tmp_path):
     train(config, tmp_path / "again", progress=False)
     b = torch.load(tmp_path / "again" / CHECKPOINT_FILE, weights_only=True)["network"]
     assert all(torch.equal(a[k], b[k]) for k in a)
+
+
+def test_kills_at_the_awkward_instants_resume_to_the_uninterrupted_run(tmp_path, monkeypatch):
+    """Killed after the imitation row but before its checkpoint, and after an RL validation row but
+    before its checkpoint (with a half-written checkpoint left behind): the resumed runs end with the
+    uninterrupted run's metrics.csv and weights."""
+    import crowdnav.training.td_value as td
+
+    config = load_train_config("smoke", "cadrl")
+    whole = tmp_path / "whole"
+    train(config, whole, progress=False)
+
+    class Killed(Exception):
+        pass
+
+    def kill_at(count: int):
+        real, calls = td.save_atomic, []
+
+        def save(obj, path):
+            if path.name == CHECKPOINT_FILE:
+                calls.append(path)
+                if len(calls) == count:
+                    (path.parent / f".{CHECKPOINT_FILE}.abc.tmp").write_bytes(b"half")
+                    raise Killed
+            return real(obj, path)
+
+        return save
+
+    for count in (1, 2):  # 1: the checkpoint after imitation; 2: the one after the first RL validation
+        run = tmp_path / f"killed{count}"
+        monkeypatch.setattr(td, "save_atomic", kill_at(count))
+        with pytest.raises(Killed):
+            train(config, run, progress=False)
+        monkeypatch.setattr(td, "save_atomic", kill_at(0))
+        train(config, run, resume=True, progress=False)
+        assert (run / "metrics.csv").read_text().count("\n") == (whole / "metrics.csv").read_text().count("\n")
+        strip = lambda text: [line.rsplit(",", 1)[0] for line in text.splitlines()]  # noqa: E731  (seconds vary)
+        assert strip((run / "metrics.csv").read_text()) == strip((whole / "metrics.csv").read_text())
+        a = torch.load(whole / CHECKPOINT_FILE, weights_only=True)["network"]
+        b = torch.load(run / CHECKPOINT_FILE, weights_only=True)["network"]
+        assert all(torch.equal(a[k], b[k]) for k in a)
+        assert not list(run.glob(".*.tmp"))
+
+
+def test_a_corrupt_checkpoint_is_a_clear_error(tmp_path):
+    config = load_train_config("smoke", "cadrl")
+    (tmp_path / CHECKPOINT_FILE).write_bytes(b"not a checkpoint")
+    with pytest.raises(ValueError, match="not a readable crowdnav checkpoint"):
+        train(config, tmp_path, resume=True, progress=False)

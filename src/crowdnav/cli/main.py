@@ -18,13 +18,31 @@ def _fail(message: str) -> int:
     return EXIT_USAGE
 
 
+def check_policy_options(args: argparse.Namespace) -> None:
+    """Refuse options that mean nothing for the chosen policy instead of silently ignoring them."""
+    from crowdnav.policies import LEARNED_POLICIES, SCRIPTED_POLICIES
+
+    if args.safety_space < 0:
+        raise ValueError(f"--safety-space must be non-negative metres, got {args.safety_space}")
+    if args.safety_space and args.policy != "orca":
+        raise ValueError(f"--safety-space applies to the orca policy only, not {args.policy}")
+    if args.model is not None and args.policy in SCRIPTED_POLICIES:
+        raise ValueError(f"--model applies to learned policies only; {args.policy} is scripted")
+    if args.lookahead is not None and args.policy not in LEARNED_POLICIES:
+        raise ValueError(f"--lookahead applies to the value-network planners ({', '.join(LEARNED_POLICIES)}) only")
+
+
 def cmd_evaluate(args: argparse.Namespace) -> int:
+    from crowdnav.evaluation.artifacts import check_output_dir
     from crowdnav.evaluation.evaluate import evaluate, split_seeds, write_evaluation
     from crowdnav.evaluation.summary import format_table
     from crowdnav.policies import make_policy
     from crowdnav.presets import load_preset, parse_override
 
     try:
+        check_policy_options(args)
+        if args.out:
+            check_output_dir(args.out, "summary.json", args.overwrite)
         overrides = dict(parse_override(text) for text in args.set)
         if args.visible is not None:
             overrides["robot.visible"] = args.visible
@@ -90,8 +108,10 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         spec = load_scenario_file(args.file)
     except ScenarioFileError as err:
         return _fail(str(err))
-    result = replay(spec, args.steps)
     out = Path(args.out)
+    if out.is_dir():
+        return _fail(f"--out {out} is a directory; give the .npz file to write")
+    result = replay(spec, args.steps)
     arrays = {"positions": result.positions, "velocities": result.velocities}
     if result.outcome is not None:
         arrays["outcome"] = np.array(result.outcome)
@@ -158,7 +178,10 @@ def build_parser() -> argparse.ArgumentParser:
     from crowdnav.sim.scenarios import SCENARIOS
     from crowdnav.sim.splits import SPLITS
 
+    from crowdnav import __version__
+
     parser = argparse.ArgumentParser(prog="crowdnav", description=__doc__)
+    parser.add_argument("--version", action="version", version=f"crowdnav {__version__}")
     parser.add_argument("-v", "--verbose", action="store_true", help="log at INFO level")
     sub = parser.add_subparsers(dest="command", required=True)
 
@@ -181,6 +204,7 @@ def build_parser() -> argparse.ArgumentParser:
                     help="learned policies: how the planner predicts the humans (default: as the model was trained)")
     ev.add_argument("--batch-size", type=int, default=100, help="envs stepped together")
     ev.add_argument("--out", default=None, help="directory for summary.json, episodes.csv and records")
+    ev.add_argument("--overwrite", action="store_true", help="replace an earlier evaluation in --out")
     ev.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     ev.set_defaults(func=cmd_evaluate)
 
@@ -230,7 +254,10 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING, format="%(levelname)s %(message)s")
-    return args.func(args)
+    try:
+        return args.func(args)
+    except OSError as err:  # an unwritable or vanished path met while working: a message, not a traceback
+        return _fail(f"{err.filename or 'file'}: {err.strerror}" if err.strerror else str(err))
 
 
 if __name__ == "__main__":

@@ -75,6 +75,11 @@ def layout(robot_position: np.ndarray, robot_velocity: np.ndarray, robot_radius:
     }
 
 
+def mask_space(n: int) -> spaces.Box:
+    """0/1 flags of n slots (a Box, which unlike MultiBinary also allows n = 0: a crowd of none)."""
+    return spaces.Box(0, 1, (n,), np.int8)
+
+
 class DefaultObservation:
     """The full per-human state in the world frame (see the module docstring)."""
 
@@ -82,12 +87,12 @@ class DefaultObservation:
         items = {
             "robot": spaces.Box(-BIG, BIG, (len(ROBOT_FIELDS),), np.float64),
             "humans": spaces.Box(-BIG, BIG, (max_humans, len(HUMAN_FIELDS)), np.float64),
-            "human_mask": spaces.MultiBinary(max_humans),
+            "human_mask": mask_space(max_humans),
             "human_group": spaces.Box(-1, np.iinfo(np.int32).max, (max_humans,), np.int64),
         }
         if max_walls:
             items["walls"] = spaces.Box(-BIG, BIG, (max_walls, 4), np.float64)
-            items["wall_mask"] = spaces.MultiBinary(max_walls)
+            items["wall_mask"] = mask_space(max_walls)
         return spaces.Dict(items)
 
     def observe(self, state: WorldState) -> dict[str, np.ndarray]:
@@ -112,7 +117,7 @@ class GroupObservation(DefaultObservation):
         for key in ("humans", "human_mask", "human_group"):
             del items[key]
         items["groups"] = spaces.Box(-BIG, BIG, (max_humans, len(HUMAN_FIELDS)), np.float64)
-        items["group_mask"] = spaces.MultiBinary(max_humans)
+        items["group_mask"] = mask_space(max_humans)
         return spaces.Dict(items)
 
     def observe(self, state: WorldState) -> dict[str, np.ndarray]:

@@ -41,6 +41,27 @@ def write_csv_atomic(path: str | Path, rows: list[dict[str, Any]]) -> Path:
     return write_text_atomic(path, buffer.getvalue())
 
 
+def check_output_dir(path: str | Path, marker: str, overwrite: bool = False) -> Path:
+    """Make sure results can be written to directory `path` before any work starts.
+
+    Refuses a path that is a file, an unwritable place, and (unless `overwrite`) a directory that
+    already holds a run (its `marker` file exists).
+    """
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise ValueError(f"{path} is a file, not a directory for results")
+    if (path / marker).exists() and not overwrite:
+        raise ValueError(f"{path} already holds a run ({marker}): pass --overwrite to replace it or pick another --out")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(dir=path, prefix=".write-test.")
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as err:
+        raise ValueError(f"cannot write results to {path}: {err.strerror}") from None
+    return path
+
+
 def git_revision() -> str:
     """The git commit of the installed source tree, or 'unknown' outside a checkout."""
     try:

@@ -35,8 +35,10 @@ def rate(hits: int, n: int) -> Estimate:
 
 
 def mean(values: np.ndarray) -> Estimate:
-    """A mean with a normal-approximation interval (NaN when there are no values)."""
+    """A mean with a normal-approximation interval over the finite values (NaN when there are none,
+    e.g. the gap to the nearest human in episodes without humans)."""
     values = np.asarray(values, dtype=float)
+    values = values[np.isfinite(values)]
     if values.size == 0:
         return Estimate(math.nan, math.nan, math.nan)
     m = float(values.mean())
@@ -110,6 +112,7 @@ def summary_json(summary: dict[str, Estimate | int]) -> dict:
     out: dict = {"episodes": summary["episodes"], "ci95": {}}
     for key, e in summary.items():
         if isinstance(e, Estimate):
-            out[key] = None if math.isnan(e.value) else e.value
-            out["ci95"][key] = [None if math.isnan(e.low) else e.low, None if math.isnan(e.high) else e.high]
+            finite = lambda x: x if math.isfinite(x) else None  # noqa: E731  (strict JSON has no NaN or inf)
+            out[key] = finite(e.value)
+            out["ci95"][key] = [finite(e.low), finite(e.high)]
     return out

@@ -16,7 +16,7 @@ from crowdnav.sim.termination import TERMINATIONS, CrowdNavTerminationConfig
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 class ORCAConfig(ComponentConfig):

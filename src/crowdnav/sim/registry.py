@@ -23,7 +23,7 @@ F = TypeVar("F", bound=Callable[..., Any])
 class ComponentConfig(BaseModel):
     """A typed config section naming its component by `type`; subclasses fix `type` with a Literal."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
     type: str
 

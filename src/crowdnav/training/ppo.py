@@ -254,9 +254,9 @@ def train_ppo(config: PPOConfig, out_dir: str | Path, resume: bool = False, prog
         venv = make_venv(config, state.stage)
         model = PPO.load(checkpoint, env=venv, device="cpu")
         log.info("resumed %s at %d steps", out, state.steps)
-    elif state_path.exists() or (out / "metrics.csv").exists():
+    elif not resume and (state_path.exists() or (out / "metrics.csv").exists()):
         raise ValueError(f"{out} already holds a training run: pass --resume to continue it or pick a new --out")
-    else:
+    else:  # a new run, or one killed before its first checkpoint, which starts again
         state = RunState()
         venv = make_venv(config, 0)
         model = PPO("MultiInputPolicy", venv, n_steps=config.n_steps, batch_size=config.batch_size,
@@ -269,6 +269,7 @@ def train_ppo(config: PPOConfig, out_dir: str | Path, resume: bool = False, prog
             {"crowdnav_version": crowdnav.__version__, "ppo_config": config.model_dump(mode="json"),
              "target_setting": config.target_setting().model_dump(mode="json")}, sort_keys=False))
     run_log = RunLog(out, tensorboard, PPO_LOG_FIELDS, step_field="steps")
+    run_log.keep_until(state.steps if state.steps else -1)  # rows after the checkpoint are logged again
     callback = RunCallback(config, out, venv, state, run_log, progress)
     remaining = config.total_steps - state.steps
     if stop_after is not None:

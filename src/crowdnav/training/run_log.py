@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import io
 import math
 from pathlib import Path
 from typing import Any
@@ -28,6 +29,23 @@ class RunLog:
                 raise ValueError("TensorBoard logging needs the tensorboard package: "
                                  "pip install 'crowdnav[tensorboard]'") from None
             self.writer = SummaryWriter(str(out / TENSORBOARD_DIR))
+
+    def keep_until(self, step: int) -> None:
+        """Drop the rows logged after `step` (episodes or env steps), e.g. those a resumed run replays."""
+        if not self.path.exists():
+            return
+        with self.path.open(newline="") as f:
+            rows = list(csv.DictReader(f))
+        kept = [row for row in rows if row.get(self.step_field, "") != "" and float(row[self.step_field]) <= step]
+        if len(kept) == len(rows):
+            return
+        buffer = io.StringIO()
+        writer = csv.DictWriter(buffer, fieldnames=self.fields)
+        writer.writeheader()
+        writer.writerows({k: row.get(k, "") for k in self.fields} for row in kept)
+        tmp = self.path.with_name(f".{self.path.name}.tmp")
+        tmp.write_text(buffer.getvalue())
+        tmp.replace(self.path)
 
     def append(self, row: dict[str, Any]) -> None:
         new = not self.path.exists()

@@ -289,7 +289,8 @@ def train(config: TrainConfig, out_dir: str | Path, resume: bool = False, progre
 
     Args:
         resume: continue from `out_dir/checkpoint.pt` (the same config is required, except that
-            rl_episodes may change, e.g. to train a finished run longer).
+            rl_episodes may change, e.g. to train a finished run longer); a run killed before its
+            first checkpoint starts again from the beginning.
         stop_after: stop (after checkpointing) once this many RL episodes are done, as an
             interruption would; a later `resume=True` call continues the same run.
         tensorboard: also log the validation rows to `out_dir/tensorboard`.
@@ -299,15 +300,20 @@ def train(config: TrainConfig, out_dir: str | Path, resume: bool = False, progre
         The path of the best model.
     """
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    run = Run(config, components)
+    run = Run(config, components)  # before any file is written: a config that cannot run leaves nothing
     checkpoint = out / CHECKPOINT_FILE
-    if resume and checkpoint.exists():
+    resumed = resume and checkpoint.exists()
+    if resumed:
         run.load_state_dict(read_checkpoint(checkpoint))
         log.info("resumed %s at %d RL episodes", out, run.episodes)
-    elif checkpoint.exists() or (out / "metrics.csv").exists():
+    elif not resume and (checkpoint.exists() or (out / "metrics.csv").exists()):
         raise ValueError(f"{out} already holds a training run: pass --resume to continue it or pick a new --out")
+    out.mkdir(parents=True, exist_ok=True)
+    for stale in out.glob(f".{CHECKPOINT_FILE}.*.tmp"):  # a save cut short by a kill
+        stale.unlink()
     run_log = RunLog(out, tensorboard)
+    # Rows logged after the checkpoint (or, with none, every row) are played again from there.
+    run_log.keep_until(run.episodes if resumed else -1)
     write_run_files(out, run)
     threads = torch.get_num_threads()
     torch.set_num_threads(config.torch_threads)

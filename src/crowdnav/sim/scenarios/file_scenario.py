@@ -17,7 +17,7 @@ Vec2 = tuple[float, float]
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)  # NaN or inf is never a position
 
 
 class HumanSpec(_Strict):
@@ -94,6 +94,8 @@ def load_scenario_file(path: str | Path) -> ScenarioFile:
         text = path.read_text()
     except OSError as err:
         raise ScenarioFileError(f"cannot read scenario file {path}: {err.strerror}") from None
+    except UnicodeDecodeError:
+        raise ScenarioFileError(f"{path} is not a text file (expected YAML or JSON)") from None
     try:
         data = json.loads(text) if path.suffix == ".json" else yaml.safe_load(text)
     except (json.JSONDecodeError, yaml.YAMLError) as err:

@@ -1,0 +1,7 @@
+"""`python -m crowdnav`: the crowdnav command."""
+
+import sys
+
+from crowdnav.cli.main import main
+
+sys.exit(main())
