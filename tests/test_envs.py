@@ -186,3 +186,21 @@ def test_robot_frame_puts_the_goal_on_the_x_axis():
     r, h = to_robot_frame(robot, humans)
     np.testing.assert_allclose(r[0], [4.0, 1.0, 1.0, 0.0, 0.3, 0.0], atol=1e-12)
     np.testing.assert_allclose(h[0, 0], [2.0, 0.0, 0.0, 1.0, 0.3, 2.0, 0.6], atol=1e-12)
+
+
+def test_mistyped_or_fractional_reset_options_are_refused():
+    env = CrowdNavEnv()
+    with pytest.raises(ValueError, match="unknown reset options \\['spilt'\\]"):
+        env.reset(options={"spilt": "test", "case": 3})
+    with pytest.raises(ValueError, match="takes integers"):
+        env.reset(options={"split": "test", "case": 2.5})
+    env.reset(options={"split": "test", "case": np.int64(2)})  # NumPy integers are integers
+
+
+def test_an_env_without_humans_works(tmp_path):
+    env = gym.make("crowdnav/CrowdNav-v0", overrides={"scenario.num_humans": 0})
+    check_env(env.unwrapped, skip_render_check=True)
+    obs, _ = env.reset(seed=0)
+    assert obs["humans"].shape == (0, 5)
+    _, reward, *_ = env.step(0)
+    assert reward == 0.0

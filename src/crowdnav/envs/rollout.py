@@ -70,7 +70,9 @@ def run_batch(env: CrowdNavVectorEnv, policy: Actor, seeds: Sequence[int], max_s
     records = []
     robot_pos, robot_vel, robot_heading = np.array(robot_pos), np.array(robot_vel), np.array(robot_heading)
     human_pos, human_vel = np.array(human_pos), np.array(human_vel)
-    rewards, gaps, outcomes = np.array(rewards), np.array(gaps), np.array(outcomes)
+    rewards = np.array(rewards, dtype=np.float64).reshape(-1, num_envs)  # (T, E), also for T = 0
+    gaps = np.array(gaps, dtype=np.float64).reshape(-1, num_envs)
+    outcomes = np.array(outcomes, dtype=np.int8).reshape(-1, num_envs)
     for env_id, seed in enumerate(seeds):
         t, active = int(end_step[env_id]), s.human_active[env_id]
         records.append(EpisodeRecord(

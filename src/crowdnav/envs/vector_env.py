@@ -31,9 +31,19 @@ def resolve_config(preset: str, config: SimConfig | None, overrides: dict[str, A
     return load_preset(preset, overrides)
 
 
+RESET_OPTIONS = {"episode_seeds", "split", "cases", "case", "reset_mask"}
+
+
 def episode_seeds(options: dict[str, Any], rng: np.random.Generator, config: SimConfig, count: int) -> list[int]:
     """Episode seeds for `count` envs: options "episode_seeds" (raw seeds), or "split" with "cases"
     (or one "case"), else training-split seeds drawn from `rng`."""
+    unknown = set(options) - RESET_OPTIONS
+    if unknown:
+        raise ValueError(f"unknown reset options {sorted(unknown)}; known: {sorted(RESET_OPTIONS)}")
+    for key in ("episode_seeds", "cases", "case"):
+        values = np.atleast_1d(options.get(key, []))
+        if not all(isinstance(v, (int, np.integer)) and not isinstance(v, bool) for v in values.tolist()):
+            raise ValueError(f"reset option {key!r} takes integers, got {options[key]!r}")
     if "episode_seeds" in options:
         seeds = [int(s) for s in np.atleast_1d(options["episode_seeds"])]
     elif "cases" in options or "case" in options:

@@ -64,7 +64,7 @@ class Registry(Generic[T]):
         if not isinstance(value, dict) or ("type" not in value and default is None):
             raise ValueError(f"a {self.kind} section is a mapping with a 'type' key (one of {sorted(self._configs)})")
         name = value.get("type", default)
-        if name not in self._configs:
+        if not isinstance(name, str) or name not in self._configs:
             raise ValueError(f"unknown {self.kind} type {name!r}; choose one of {sorted(self._configs)}")
         return self._configs[name].model_validate(value)
 
