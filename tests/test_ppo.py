@@ -113,3 +113,13 @@ def test_curriculum_promotes_when_validation_in_the_stage_passes_its_threshold(t
     assert stages[:3] == ["relaxed"] * 3 and set(stages[3:]) == {"target"}
     assert [float(s) for s in stage_success[:3]] == pytest.approx([0.2, 0.4, 0.6])
     assert all(s == "" for s in stage_success[3:])
+
+
+def test_continuous_action_ppo_trains_and_evaluates(tmp_path):
+    config = load_ppo_config("smoke", "ppo_group", {"action_type": "continuous"})
+    model = train_ppo(config, tmp_path, progress=False)
+    robot = make_policy("ppo_group", load_preset("group_strict"), model=model)
+    assert robot.actions is None  # velocities, not lattice indices
+    obs = CrowdNavVectorEnv(3, config=load_preset("group_strict"), observation="groups").reset(seed=0)[0]
+    velocity = robot.act(obs)
+    assert velocity.shape == (3, 2) and (abs(velocity) <= 1.0).all()
