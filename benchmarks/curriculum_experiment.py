@@ -106,7 +106,7 @@ def main() -> None:
     with multiprocessing.get_context("spawn").Pool(args.workers) as pool:
         durations = dict(zip(runs, pool.map(train_one, jobs)))
     results = {key: test_results(run, args.episodes) for key, run in runs.items()}
-    lines = [f"| arm | seed | training (s) | " + " | ".join(k.replace("_", " ") for k in METRICS) + " |",
+    lines = ["| arm | seed | training (s) | " + " | ".join(k.replace("_", " ") for k in METRICS) + " |",
              "|---|---|---|" + "---|" * len(METRICS)]
     for (arm, seed), r in results.items():
         took = f"{durations[(arm, seed)]:.0f}" if durations[(arm, seed)] else "reused"

@@ -9,7 +9,6 @@ metrics.csv and writes the resumable checkpoint.
 
 from __future__ import annotations
 
-import json
 import logging
 import time
 from pathlib import Path
