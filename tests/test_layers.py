@@ -38,3 +38,18 @@ def test_viz_leaves_the_matplotlib_backend_alone(tmp_path):
     """)
     assert out == "svg"
     assert (tmp_path / "episode.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_scripted_robots_never_load_torch():
+    out = run("""
+        import sys
+        from crowdnav.cli.main import build_parser
+        from crowdnav.envs.rollout import run_episodes
+        from crowdnav.policies import make_policy
+        from crowdnav.presets import load_preset
+        build_parser()
+        config = load_preset("crowdnav")
+        run_episodes(config, lambda: make_policy("orca", config), [100], progress=False)
+        print("torch" in sys.modules, "matplotlib" in sys.modules)
+    """)
+    assert out == "False False"

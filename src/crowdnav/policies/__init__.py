@@ -3,19 +3,21 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, Callable
+from typing import TYPE_CHECKING, Any, Callable
 
 from crowdnav.policies.base import RobotPolicy
-from crowdnav.policies.model_files import ModelFileError, load_model, pretrained_path
+from crowdnav.policies.model_files import ModelFileError, pretrained_path
 from crowdnav.policies.orca_robot import ORCARobot
 from crowdnav.policies.social_force_robot import SocialForceRobot
 from crowdnav.policies.straight_line import StraightLineRobot
 from crowdnav.policies.transition import TransitionName
-from crowdnav.policies.value_planner import ValuePlanner
 from crowdnav.sim.config import ORCAConfig, SimConfig, SocialForceConfig
 from crowdnav.sim.humans import orca_params
 from crowdnav.sim.registry import Registry
 from crowdnav.sim.simulator import Components, make_reward, make_termination
+
+if TYPE_CHECKING:
+    from crowdnav.policies.value_planner import ValuePlanner
 
 # A factory takes the setting and the keyword options of `make_policy`.
 POLICIES: Registry[RobotPolicy] = Registry("policy")
@@ -89,6 +91,9 @@ def make_policy(name: str, config: SimConfig, safety_space: float = 0.0, model: 
 
 def load_planner(name: str, config: SimConfig, model: str | Path | None = None,
                  lookahead: TransitionName | None = None, components: Components | None = None) -> ValuePlanner:
+    from crowdnav.policies.model_files import load_model  # torch only for the learned robots
+    from crowdnav.policies.value_planner import ValuePlanner
+
     if config.robot.kinematics != "holonomic":
         raise ValueError(f"the {name} planner supports holonomic robots only")
     path = Path(model) if model is not None else pretrained_path(name)
@@ -103,5 +108,5 @@ def load_planner(name: str, config: SimConfig, model: str | Path | None = None,
                         c.termination or make_termination(config), config.robot.v_pref, transition=lookahead)
 
 
-__all__ = ["RobotPolicy", "ORCARobot", "SocialForceRobot", "StraightLineRobot", "ValuePlanner", "POLICIES",
+__all__ = ["RobotPolicy", "ORCARobot", "SocialForceRobot", "StraightLineRobot", "POLICIES",
            "SCRIPTED_POLICIES", "LEARNED_POLICIES", "PPO_NAMES", "make_policy", "load_planner"]

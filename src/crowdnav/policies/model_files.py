@@ -5,12 +5,12 @@ from __future__ import annotations
 import os
 import tempfile
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import torch
-from torch import nn
+if TYPE_CHECKING:
+    from torch import nn
 
-from crowdnav.policies.networks import make_network
+# torch is imported where a file is read or written, so that scripted robots never load it.
 
 MODEL_FILE = "model.pt"  # in a training directory: the best network on validation
 PRETRAINED_DIR = Path(__file__).parent / "pretrained"
@@ -22,6 +22,8 @@ class ModelFileError(ValueError):
 
 def save_atomic(obj: Any, path: str | Path) -> None:
     """torch.save to a temporary file beside `path`, then rename: a crash never leaves half a file."""
+    import torch
+
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
@@ -38,6 +40,8 @@ def save_model(path: str | Path, policy: str, network: nn.Module, info: dict[str
 
 def read_model_file(path: str | Path, policy: str | None = None) -> dict[str, Any]:
     """The dict stored in a model file (tensors and plain values only: loading never runs code)."""
+    import torch
+
     path = Path(path)
     try:
         data = torch.load(path, map_location="cpu", weights_only=True)  # a model file never runs code
@@ -54,6 +58,8 @@ def read_model_file(path: str | Path, policy: str | None = None) -> dict[str, An
 
 def load_model(path: str | Path, policy: str | None = None) -> tuple[nn.Module, dict[str, Any]]:
     """The value network stored at `path` (a model file, or a training directory holding model.pt)."""
+    from crowdnav.policies.networks import make_network
+
     path = Path(path)
     if path.is_dir():
         path = path / MODEL_FILE
