@@ -65,6 +65,23 @@ def interval(values: list[float]) -> str:
     return f"{mean:.3f} [{mean - half:.3f}, {mean + half:.3f}]"
 
 
+def phase_table(runs: dict[tuple[str, int], Path], steps: int) -> str:
+    """What the validations of each arm show in the first and second half of training (means over
+    the validations of all seeds; outcomes of the 100 strict validation cases)."""
+    import csv
+
+    lines = ["| arm | steps | validations | success | collision | intrusion | timeout |", "|---|---|---|---|---|---|---|"]
+    for arm in ("strict", "curriculum"):
+        for label, low, high in (("first half", 1, steps // 2), ("second half", steps // 2 + 1, steps)):
+            rows = [r for (a, _), run in runs.items() if a == arm
+                    for r in csv.DictReader((run / "metrics.csv").open())
+                    if low <= int(r["steps"]) <= high and int(r["steps"]) > 4096]  # the first row is untrained
+            mean = lambda k: float(np.mean([float(r[k]) for r in rows]))  # noqa: E731
+            lines.append(f"| {arm} | {label} | {len(rows)} | " + " | ".join(
+                f"{mean(k):.2f}" for k in ("val_success", "val_collision", "val_intrusion", "val_timeout")) + " |")
+    return "\n".join(lines)
+
+
 def learning_curves(out: Path, runs: dict[tuple[str, int], Path]) -> Path:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -115,7 +132,7 @@ def main() -> None:
         values = [r for (a, _), r in results.items() if a == arm]
         lines.append(f"| {arm}, mean over {len(values)} seeds, 95% CI | | | "
                      + " | ".join(interval([v[k] for v in values]) for k in METRICS) + " |")
-    table = "\n".join(lines)
+    table = "\n".join(lines) + "\n\n" + phase_table(runs, args.steps)
     (out / "results.md").write_text(table + "\n")
     print(table)
     print(f"wrote {learning_curves(out, runs)} and {out / 'results.md'}")
