@@ -127,7 +127,10 @@ def validate(robot: PPORobot, setting: SimConfig, episodes: int) -> dict[str, fl
     records = run_episodes(setting, lambda: robot, seeds, batch_size=episodes, progress=False)
     metrics = [episode_metrics(r, setting.gamma, setting.discomfort_dist) for r in records]
     times = [m.time for m in metrics if m.outcome == "success"]
-    share = lambda outcome: sum(m.outcome == outcome for m in metrics) / len(metrics)  # noqa: E731
+
+    def share(outcome: str) -> float:
+        return sum(m.outcome == outcome for m in metrics) / len(metrics)
+
     return {"val_success": share("success"), "val_collision": share("collision"),
             "val_intrusion": sum(m.intrusions > 0 for m in metrics) / len(metrics), "val_timeout": share("timeout"),
             "val_time_to_goal": float(np.mean(times)) if times else float("nan"),
