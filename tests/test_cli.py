@@ -314,3 +314,12 @@ def test_an_evaluation_without_humans_reports_strict_json(tmp_path):
     assert summary["min_gap"] is None and summary["discounted_return"] is not None  # no humans: no gap
     rewards = np.concatenate([np.load(p)["reward"] for p in (tmp_path / "episodes").glob("*.npz")])
     assert np.isfinite(rewards).all()
+
+
+def test_agents_starting_at_one_point_are_refused(tmp_path, capsys):
+    from crowdnav.cli.main import main
+
+    path = tmp_path / "bad.yaml"
+    path.write_text("humans: [{position: [0, 0], goal: [0, 0]}, {position: [0, 0], goal: [1, 0]}]\n")
+    assert main(["simulate", str(path), "--steps", "1", "--out", str(tmp_path / "o.npz")]) == 2
+    assert "humans.1.position: starts at the same point as humans.0" in capsys.readouterr().err

@@ -8,7 +8,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from crowdnav.sim.metrics import EpisodeMetrics
-from crowdnav.sim.outcome import outcome_kind, terminal_outcomes
+from crowdnav.sim.outcome import outcome_kind
+
+STANDARD_RATES = ("collision", "timeout", "intrusion")  # outcomes whose rates every summary reports
 
 Z95 = 1.959963984540054  # two-sided 95% normal quantile
 
@@ -48,7 +50,7 @@ def mean(values: np.ndarray) -> Estimate:
 
 def summarize(metrics: list[EpisodeMetrics]) -> dict[str, Estimate | int]:
     """The evaluation table: rates over all episodes (success: every outcome that counts as one;
-    then one rate per ending outcome of the table and any other seen), time to goal and path length
+    then the standard outcomes' rates and one per other outcome seen), time to goal and path length
     over successes, discomfort over all steps (CrowdNav's 'frequency of being in danger')."""
     n = len(metrics)
     outcomes = np.array([m.outcome for m in metrics], dtype=object)
@@ -56,8 +58,9 @@ def summarize(metrics: list[EpisodeMetrics]) -> dict[str, Estimate | int]:
     steps = sum(m.steps for m in metrics)
     close_steps = sum(m.discomfort_steps for m in metrics)
     close_gaps = [m.discomfort_gap_sum for m in metrics]
-    names = [o for o in terminal_outcomes() if o != "success"]
-    names += sorted({o for o in outcomes if o not in names and o != "success"})
+    # The field's standard rates always, and one for any other outcome these episodes ended in (so
+    # that the columns do not depend on what else a process happens to have registered).
+    names = list(STANDARD_RATES) + sorted({o for o in outcomes if o not in STANDARD_RATES and o != "success"})
     return {
         "episodes": n,
         "success_rate": rate(int(success.sum()), n),

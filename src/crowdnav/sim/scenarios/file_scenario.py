@@ -107,6 +107,13 @@ def load_scenario_file(path: str | Path) -> ScenarioFile:
     except ValidationError as err:
         problems = "; ".join(f"{'.'.join(str(p) for p in e['loc'])}: {e['msg']}" for e in err.errors())
         raise ScenarioFileError(f"{path}: {problems}") from None
+    starts = [(f"humans.{k}", h.position) for k, h in enumerate(spec.humans)]
+    if spec.robot is not None:
+        starts.append(("robot", spec.robot.position))
+    for i, (name, p) in enumerate(starts):  # ORCA has no direction to push agents at one point apart
+        for other, q in starts[:i]:
+            if abs(p[0] - q[0]) < 1e-9 and abs(p[1] - q[1]) < 1e-9:
+                raise ScenarioFileError(f"{path}: {name}.position: starts at the same point as {other}")
     for k, (x1, y1, x2, y2) in enumerate(spec.obstacles):
         if x1 == x2 and y1 == y2:
             raise ScenarioFileError(f"{path}: obstacles.{k}: wall segment has zero length")
