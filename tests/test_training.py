@@ -156,3 +156,39 @@ def test_a_corrupt_checkpoint_is_a_clear_error(tmp_path):
     (tmp_path / CHECKPOINT_FILE).write_bytes(b"not a checkpoint")
     with pytest.raises(ValueError, match="not a readable crowdnav checkpoint"):
         train(config, tmp_path, resume=True, progress=False)
+
+
+@pytest.mark.slow
+def test_killed_at_twenty_random_instants_the_run_ends_as_an_uninterrupted_one(tmp_path):
+    import random
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    command = [sys.executable, "-m", "crowdnav", "train", "--policy", "cadrl", "--preset", "smoke",
+               "--set", "rl_episodes=300", "-q", "--out"]  # 30 checkpoints: more than 20 kills can skip
+    whole, killed = tmp_path / "whole", tmp_path / "killed"
+    subprocess.run(command + [str(whole)], check=True, capture_output=True)
+    rng = random.Random(0)
+    kills = 0
+    while kills < 20:
+        proc = subprocess.Popen(command + [str(killed), "--resume"], stdout=subprocess.DEVNULL,
+                                stderr=subprocess.DEVNULL)
+        time.sleep(rng.uniform(0.5, 3.0))  # start-up takes about 1.5 s, the whole run about 24 s
+        if proc.poll() is not None:  # it finished on its own: a fast machine
+            break
+        proc.send_signal(signal.SIGKILL)
+        proc.wait()
+        kills += 1
+    assert kills == 20
+    subprocess.run(command + [str(killed), "--resume"], check=True, capture_output=True)
+
+    def rows(run):  # the last column is wall time, which differs
+        return [line.rsplit(",", 1)[0] for line in (run / "metrics.csv").read_text().splitlines()]
+
+    assert rows(killed) == rows(whole)
+    a = torch.load(whole / CHECKPOINT_FILE, weights_only=True)["network"]
+    b = torch.load(killed / CHECKPOINT_FILE, weights_only=True)["network"]
+    assert all(torch.equal(a[k], b[k]) for k in a)
+    assert not list(killed.glob(".*.tmp"))

@@ -309,8 +309,9 @@ def train(config: TrainConfig, out_dir: str | Path, resume: bool = False, progre
     elif not resume and (checkpoint.exists() or (out / "metrics.csv").exists()):
         raise ValueError(f"{out} already holds a training run: pass --resume to continue it or pick a new --out")
     out.mkdir(parents=True, exist_ok=True)
-    for stale in out.glob(f".{CHECKPOINT_FILE}.*.tmp"):  # a save cut short by a kill
-        stale.unlink()
+    for name in (CHECKPOINT_FILE, MODEL_FILE):
+        for stale in out.glob(f".{name}.*.tmp"):  # a save cut short by a kill
+            stale.unlink()
     run_log = RunLog(out, tensorboard)
     # Rows logged after the checkpoint (or, with none, every row) are played again from there.
     run_log.keep_until(run.episodes if resumed else -1)
