@@ -323,3 +323,11 @@ def test_agents_starting_at_one_point_are_refused(tmp_path, capsys):
     path.write_text("humans: [{position: [0, 0], goal: [0, 0]}, {position: [0, 0], goal: [1, 0]}]\n")
     assert main(["simulate", str(path), "--steps", "1", "--out", str(tmp_path / "o.npz")]) == 2
     assert "humans.1.position: starts at the same point as humans.0" in capsys.readouterr().err
+
+
+def test_render_refuses_a_directory_as_output_before_drawing(tmp_path, capsys):
+    from crowdnav.cli.main import main
+
+    assert main(["evaluate", "--episodes", "1", "--out", str(tmp_path / "run"), "-q"]) == 0
+    assert main(["render", str(tmp_path / "run"), "--episode", "100", "--out", str(tmp_path)]) == 2
+    assert "is a directory" in capsys.readouterr().err

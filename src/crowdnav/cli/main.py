@@ -152,6 +152,10 @@ def cmd_render(args: argparse.Namespace) -> int:
         a = annotate(record, planner)
         notes = {"attention": a.attention, "action_scores": a.action_scores, "actions": a.actions}
     out = Path(args.out) if args.out else source.with_suffix("")
+    if out.is_dir():
+        return _fail(f"--out {out} is a directory; give a path without suffix, e.g. {out / 'episode'}")
+    if not os.access(out.parent if out.parent.exists() else Path.cwd(), os.W_OK):
+        return _fail(f"cannot write pictures to {out.parent}: permission denied")
     written = []
     if args.format in ("png", "all"):
         written.append(plot_trajectories(record, out.with_suffix(".png")))
