@@ -21,8 +21,9 @@ import re
 from pathlib import Path
 from typing import Any
 
-import yaml
-from pydantic import BaseModel, ConfigDict, PositiveInt, ValidationError
+from pydantic import BaseModel, ConfigDict, PositiveInt
+
+from crowdnav.sim.config_file import read_config_file
 
 PARAM_PREFIXES = ("train.", "env.", "eval.")
 
@@ -97,19 +98,6 @@ def cell_id(params: dict[str, Any]) -> str:
 
 def load_spec(path: str | Path) -> SweepSpec:
     """Read and validate a sweep spec (YAML or JSON); every problem is one SweepSpecError."""
-    path = Path(path)
-    try:
-        data = yaml.safe_load(path.read_text())
-    except OSError as err:
-        raise SweepSpecError(f"cannot read sweep spec {path}: {err.strerror}") from None
-    except yaml.YAMLError as err:
-        raise SweepSpecError(f"{path} is not valid YAML: {err}") from None
-    if not isinstance(data, dict):
-        raise SweepSpecError(f"{path}: expected a mapping of fields at the top level")
-    try:
-        spec = SweepSpec.model_validate(data)
-    except ValidationError as err:
-        problems = "; ".join(f"{'.'.join(str(p) for p in e['loc'])}: {e['msg']}" for e in err.errors())
-        raise SweepSpecError(f"{path}: {problems}") from None
+    spec = read_config_file(path, SweepSpec, SweepSpecError, "sweep spec")
     spec.expand()
     return spec

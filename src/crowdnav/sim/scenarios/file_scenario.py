@@ -2,15 +2,14 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
-import yaml
-from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, SerializeAsAny, ValidationError, field_validator
+from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, SerializeAsAny, field_validator
 
 from crowdnav.sim.config import HumanModelConfig, ORCAConfig, RobotConfig, ScenarioConfig, SimConfig
+from crowdnav.sim.config_file import read_config_file
 from crowdnav.sim.state import EpisodeStart
 
 Vec2 = tuple[float, float]
@@ -90,23 +89,7 @@ class ScenarioFileError(ValueError):
 def load_scenario_file(path: str | Path) -> ScenarioFile:
     """Parse and validate a scenario file (.yaml, .yml or .json)."""
     path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as err:
-        raise ScenarioFileError(f"cannot read scenario file {path}: {err.strerror}") from None
-    except UnicodeDecodeError:
-        raise ScenarioFileError(f"{path} is not a text file (expected YAML or JSON)") from None
-    try:
-        data = json.loads(text) if path.suffix == ".json" else yaml.safe_load(text)
-    except (json.JSONDecodeError, yaml.YAMLError) as err:
-        raise ScenarioFileError(f"{path} is not valid {'JSON' if path.suffix == '.json' else 'YAML'}: {err}") from None
-    if not isinstance(data, dict):
-        raise ScenarioFileError(f"{path}: expected a mapping of fields at the top level")
-    try:
-        spec = ScenarioFile.model_validate(data)
-    except ValidationError as err:
-        problems = "; ".join(f"{'.'.join(str(p) for p in e['loc'])}: {e['msg']}" for e in err.errors())
-        raise ScenarioFileError(f"{path}: {problems}") from None
+    spec = read_config_file(path, ScenarioFile, ScenarioFileError, "scenario file")
     starts = [(f"humans.{k}", h.position) for k, h in enumerate(spec.humans)]
     if spec.robot is not None:
         starts.append(("robot", spec.robot.position))
