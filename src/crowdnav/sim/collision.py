@@ -45,12 +45,3 @@ def step_gaps(robot_position, robot_velocity, robot_radius, human_position, huma
             ey = py + (human_velocity[e, i, 1] - robot_velocity[e, 1]) * time_step
             out[e, i] = _point_to_segment_distance(px, py, ex, ey, 0.0, 0.0) - human_radius[e, i] - robot_radius[e]
 
-
-def min_step_gap(robot_position: np.ndarray, robot_velocity: np.ndarray, robot_radius: np.ndarray,
-                 human_position: np.ndarray, human_velocity: np.ndarray, human_radius: np.ndarray,
-                 human_active: np.ndarray, time_step: float) -> np.ndarray:
-    """Smallest gap (E,) over humans; see `step_gaps`. +inf where an env has no humans."""
-    gaps = np.empty(human_radius.shape)
-    step_gaps(robot_position, robot_velocity, robot_radius, human_position, human_velocity,
-              human_radius, human_active, time_step, gaps)
-    return gaps.min(axis=1) if gaps.shape[1] else np.full(gaps.shape[0], np.inf)

@@ -54,10 +54,6 @@ COLLISION = register_outcome("collision")
 TIMEOUT = register_outcome("timeout", truncation=True)
 
 
-def outcome_kinds() -> tuple[OutcomeKind, ...]:
-    return tuple(_KINDS)
-
-
 def outcome_kind(name_or_code: str | int) -> OutcomeKind:
     if isinstance(name_or_code, (int, np.integer)):
         if 0 <= int(name_or_code) < len(_KINDS):
@@ -78,7 +74,3 @@ def episode_end(codes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(terminated, truncated) boolean arrays for an array of outcome codes."""
     return _TERMINATES[codes], _TRUNCATES[codes]
 
-
-def terminal_outcomes() -> list[str]:
-    """Names of the outcomes that end an episode, in registration order."""
-    return [k.name for k in _KINDS if k.ends_episode]
