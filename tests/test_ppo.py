@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import torch
 from gymnasium.vector import AutoresetMode
 from stable_baselines3.common.env_checker import check_env as sb3_check_env
 from stable_baselines3.common.env_util import make_vec_env
@@ -67,6 +68,14 @@ def test_a_tiny_ppo_run_improves_and_its_model_evaluates(tmp_path):
     policy = make_policy("ppo", load_preset("crowdnav", setting), model=model)
     assert policy.observation == "humans"
     assert validate(policy, load_preset("crowdnav", setting), 20)["val_success"] > 0.5
+    # What it reports of a decision: the same actions, the critic's value, attention over the humans.
+    obs, _ = CrowdNavVectorEnv(8, config=load_preset("crowdnav", setting)).reset(seed=0)
+    actions, decision = policy.decide(obs)
+    np.testing.assert_array_equal(actions, policy.act(obs))
+    inputs = {k: torch.as_tensor(obs[k], dtype=torch.float32) for k in policy.policy.observation_space.spaces}
+    with torch.no_grad():
+        np.testing.assert_allclose(decision.value, policy.policy.predict_values(inputs).squeeze(-1).numpy(), rtol=1e-6)
+    np.testing.assert_allclose(decision.attention.sum(axis=1), 1.0, rtol=1e-5)  # one human, all the weight
 
 
 def test_curriculum_promotes_on_steps_and_resume_continues(tmp_path):

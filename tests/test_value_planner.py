@@ -60,7 +60,14 @@ def test_planner_matches_a_brute_force_over_actions(transition, network):
                 v = evaluate_states(planner.network, robot, humans, obs["human_mask"][env:env + 1].astype(bool))["value"]
             scores.append(reward + discount * float(v[0]))
         np.testing.assert_allclose(look.scores[env], scores, rtol=1e-5, atol=1e-6)
-        assert planner.act_indices(obs)[env] == int(np.argmax(scores))
+        best = int(np.argmax(scores))
+        np.testing.assert_array_equal(planner.act(obs)[env], planner.actions[best])
+        # What the planner reports of its decision: the same action, its score, weights over the humans.
+        actions, decision = planner.decide(obs)
+        np.testing.assert_array_equal(actions[env], planner.actions[best])
+        np.testing.assert_allclose(decision.value[env], scores[best], rtol=1e-5, atol=1e-6)
+        if decision.attention is not None:
+            np.testing.assert_allclose(decision.attention[env].sum(), 1.0, rtol=1e-5)
 
 
 def test_the_simulator_lookahead_needs_the_privileged_observation():
@@ -90,7 +97,7 @@ def test_epsilon_one_explores_uniformly():
     obs, _ = CrowdNavVectorEnv(200, config=config).reset(seed=0)
     planner = ValuePlanner(make_network("cadrl"), config.time_step, config.gamma, make_reward(config),
                            make_termination(config), epsilon=1.0, rng=np.random.default_rng(0))
-    chosen = planner.act_indices(obs)
+    chosen = planner.choose(planner.lookahead(obs))
     assert len(set(chosen.tolist())) > 60  # 200 draws over 81 actions
 
 

@@ -167,6 +167,35 @@ def cmd_render(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_view(args: argparse.Namespace) -> int:
+    from crowdnav.evaluation.runs import load_evaluation
+    from crowdnav.viz.viewer import write_viewer
+
+    out = Path(args.out) if args.out else Path(args.run) / "viewer.html"
+    if out.is_dir():
+        return _fail(f"--out {out} is a directory; give a file name, e.g. {out / 'viewer.html'}")
+    try:
+        run = load_evaluation(args.run)
+        path = write_viewer(run, out)
+    except ValueError as err:
+        return _fail(str(err))
+    print(f"wrote {path} ({path.stat().st_size / 1e6:.1f} MB, {len(run.episodes)} episodes): open it in a browser")
+    return 0
+
+
+def cmd_report(args: argparse.Namespace) -> int:
+    from crowdnav.evaluation.artifacts import check_output_dir
+    from crowdnav.viz.report import write_report
+
+    try:
+        check_output_dir(args.out, "report.html", args.overwrite)
+        html_path, md_path = write_report(args.runs, args.out)
+    except ValueError as err:
+        return _fail(str(err))
+    print(f"wrote {html_path} and {md_path}")
+    return 0
+
+
 def cmd_presets(args: argparse.Namespace) -> int:
     from crowdnav.presets import load_preset, preset_names
 
@@ -249,6 +278,17 @@ def build_parser() -> argparse.ArgumentParser:
     ren.add_argument("--model", default=None, help="model for --policy (default: the shipped one)")
     ren.add_argument("--preset", default="crowdnav", help="setting the planner assumes (time step, reward)")
     ren.set_defaults(func=cmd_render)
+
+    view = sub.add_parser("view", help="write a self-contained HTML replay of every episode of an evaluation run")
+    view.add_argument("run", help="an evaluate --out directory")
+    view.add_argument("--out", default=None, help="HTML file to write (default: RUN/viewer.html)")
+    view.set_defaults(func=cmd_view)
+
+    rep = sub.add_parser("report", help="compare runs in an HTML and Markdown report with figures and viewers")
+    rep.add_argument("runs", nargs="+", help="evaluate --out and/or train --out directories")
+    rep.add_argument("--out", required=True, help="directory for report.html, report.md, figures/, viewers/")
+    rep.add_argument("--overwrite", action="store_true", help="replace a report already in --out")
+    rep.set_defaults(func=cmd_report)
 
     pre = sub.add_parser("presets", help="list the shipped presets")
     pre.set_defaults(func=cmd_presets)

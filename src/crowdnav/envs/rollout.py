@@ -6,12 +6,16 @@ is anything with `act(batched observation) -> (E, 2)` kinematics actions (see
 `crowdnav.policies.base.RobotPolicy`); one whose `privileged` attribute is true gets the humans'
 next velocities in its observation, and one with an `observation` attribute the builder it
 names. Training collects experience with this and evaluation measures with it.
+
+A policy that can say why it acted offers `decide(obs) -> (actions, Decision)`; `run_batch` with
+`record_decisions` calls it instead of `act` and keeps the decisions in the records (what the
+viewer shows).
 """
 
 from __future__ import annotations
 
 import math
-from typing import Callable, Protocol, Sequence
+from typing import Callable, NamedTuple, Protocol, Sequence
 
 import numpy as np
 from gymnasium.vector import AutoresetMode
@@ -29,6 +33,19 @@ class Actor(Protocol):
     def act(self, obs: dict[str, np.ndarray]) -> np.ndarray: ...
 
 
+class Decision(NamedTuple):
+    """What a policy reports of one batched decision."""
+
+    value: np.ndarray  # (E,) value of the chosen action (the planner's score; a critic's V(s))
+    attention: np.ndarray | None  # (E, N) weight of each observed human, or None
+
+
+def decide(policy: Actor, obs: dict[str, np.ndarray], record: bool) -> tuple[np.ndarray, Decision | None]:
+    if record and hasattr(policy, "decide"):
+        return policy.decide(obs)
+    return policy.act(obs), None
+
+
 def rollout_env(config: SimConfig, num_envs: int, policy: Actor, components: Components | None = None,
                 observation: str | ObservationBuilder | None = None) -> CrowdNavVectorEnv:
     """A vector env for `run_batch`: continuous actions, no autoreset, privileged if the policy asks,
@@ -39,8 +56,10 @@ def rollout_env(config: SimConfig, num_envs: int, policy: Actor, components: Com
                              autoreset_mode=AutoresetMode.DISABLED)
 
 
-def run_batch(env: CrowdNavVectorEnv, policy: Actor, seeds: Sequence[int], max_steps: int) -> list[EpisodeRecord]:
-    """Play len(seeds) == env.num_envs episodes to their end (or max_steps) and record them."""
+def run_batch(env: CrowdNavVectorEnv, policy: Actor, seeds: Sequence[int], max_steps: int,
+              record_decisions: bool = False) -> list[EpisodeRecord]:
+    """Play len(seeds) == env.num_envs episodes to their end (or max_steps) and record them (with
+    the policy's decisions if `record_decisions` and it offers `decide`)."""
     obs, _ = env.reset(options={"episode_seeds": list(seeds)})
     s = env.state
     num_envs = env.num_envs
@@ -49,11 +68,15 @@ def run_batch(env: CrowdNavVectorEnv, policy: Actor, seeds: Sequence[int], max_s
     final = np.full(num_envs, TIMEOUT, dtype=np.int8)
     robot_pos, robot_vel, robot_heading = [s.robot_position.copy()], [s.robot_velocity.copy()], [s.robot_heading.copy()]
     human_pos, human_vel = [s.human_position.copy()], [s.human_velocity.copy()]
-    rewards, gaps, outcomes = [], [], []
+    rewards, gaps, outcomes, values, attention = [], [], [], [], []
     for step in range(max_steps):
         if not running.any():
             break
-        obs, reward, terminated, truncated, _ = env.step(policy.act(obs))
+        action, decision = decide(policy, obs, record_decisions)
+        if decision is not None:
+            values.append(decision.value)
+            attention.append(decision.attention)
+        obs, reward, terminated, truncated, _ = env.step(action)
         result = env.last_step
         robot_pos.append(s.robot_position.copy())
         robot_vel.append(s.robot_velocity.copy())
@@ -73,6 +96,8 @@ def run_batch(env: CrowdNavVectorEnv, policy: Actor, seeds: Sequence[int], max_s
     rewards = np.array(rewards, dtype=np.float64).reshape(-1, num_envs)  # (T, E), also for T = 0
     gaps = np.array(gaps, dtype=np.float64).reshape(-1, num_envs)
     outcomes = np.array(outcomes, dtype=np.int8).reshape(-1, num_envs)
+    values = np.array(values, dtype=np.float32) if values else None  # (T, E)
+    attention = np.array(attention, dtype=np.float32) if attention and attention[0] is not None else None  # (T, E, N)
     for env_id, seed in enumerate(seeds):
         t, active = int(end_step[env_id]), s.human_active[env_id]
         records.append(EpisodeRecord(
@@ -85,6 +110,8 @@ def run_batch(env: CrowdNavVectorEnv, policy: Actor, seeds: Sequence[int], max_s
             human_radius=s.human_radius[env_id, active].copy(), human_group=s.human_group[env_id, active].copy(),
             walls=s.walls[env_id, s.wall_active[env_id]].copy(),
             reward=rewards[:t, env_id], min_gap=gaps[:t, env_id], step_outcome=outcomes[:t, env_id],
+            value=None if values is None else values[:t, env_id],
+            attention=None if attention is None else attention[:t, env_id][:, active],
         ))
     return records
 
@@ -100,14 +127,15 @@ def episode_steps(config: SimConfig, max_steps: int | None = None) -> int:
 
 def run_episodes(config: SimConfig, make_policy: Callable[[], Actor], seeds: Sequence[int],
                  batch_size: int = 100, max_steps: int | None = None, progress: bool = True,
-                 components: Components | None = None,
-                 observation: str | ObservationBuilder | None = None) -> list[EpisodeRecord]:
+                 components: Components | None = None, observation: str | ObservationBuilder | None = None,
+                 record_decisions: bool = False) -> list[EpisodeRecord]:
     """Record one episode per seed, `batch_size` envs at a time.
 
     Args:
         make_policy: builds a fresh policy for each batch.
         max_steps: cap on steps; required when the config has no time limit.
         components, observation: passed to every env (see `CrowdNavVectorEnv`).
+        record_decisions: keep what the policy reports of its decisions (see `Decision`).
     """
     max_steps = episode_steps(config, max_steps)
     seeds = list(seeds)
@@ -117,6 +145,6 @@ def run_episodes(config: SimConfig, make_policy: Callable[[], Actor], seeds: Seq
             chunk = seeds[start : start + batch_size]
             policy = make_policy()
             env = rollout_env(config, len(chunk), policy, components, observation)
-            records += run_batch(env, policy, chunk, max_steps)
+            records += run_batch(env, policy, chunk, max_steps, record_decisions)
             bar.update(len(chunk))
     return records

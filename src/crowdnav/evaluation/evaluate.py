@@ -37,10 +37,12 @@ def split_seeds(config: SimConfig, split: str, episodes: int | None = None) -> l
 
 def evaluate(config: SimConfig, policy: Actor, seeds: Sequence[int], batch_size: int = 100,
              progress: bool = True) -> Evaluation:
-    """Play one episode per seed (batch_size envs at a time) and compute the field's metrics."""
+    """Play one episode per seed (batch_size envs at a time) and compute the field's metrics; the
+    records keep the policy's decisions when it reports them."""
     if batch_size < 1:
         raise ConfigError(f"batch size must be at least 1, got {batch_size}")
-    records = run_episodes(config, lambda: policy, seeds, batch_size=batch_size, progress=progress)
+    records = run_episodes(config, lambda: policy, seeds, batch_size=batch_size, progress=progress,
+                           record_decisions=True)
     metrics = [episode_metrics(r, config.gamma, config.discomfort_dist) for r in records]
     return Evaluation(records, metrics, summarize(metrics))
 

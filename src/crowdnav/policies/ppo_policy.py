@@ -12,6 +12,7 @@ from stable_baselines3.common.policies import MultiInputActorCriticPolicy
 from stable_baselines3.common.preprocessing import preprocess_obs
 
 from crowdnav.envs.actions import holonomic_lattice
+from crowdnav.envs.rollout import Decision
 from crowdnav.policies.model_files import MODEL_FILE, ModelFileError, read_model_file
 from crowdnav.policies.networks.attention_extractor import AttentionExtractor
 
@@ -53,16 +54,25 @@ class PPORobot:
         self.v_pref = v_pref
 
     def act(self, obs: dict[str, np.ndarray]) -> np.ndarray:
+        return self.decide(obs, report=False)[0]
+
+    def decide(self, obs: dict[str, np.ndarray], report: bool = True) -> tuple[np.ndarray, Decision | None]:
+        """`act`, with the critic's value of the state and, for the per-human observation, the
+        attention over the humans."""
         keys = self.policy.observation_space.spaces
         tensors = {k: torch.as_tensor(obs[k], dtype=torch.float32) for k in keys}
         with torch.inference_mode():
-            features = self.policy.extract_features(preprocess_obs(tensors, self.policy.observation_space),
-                                                    self.policy.pi_features_extractor)
+            inputs = preprocess_obs(tensors, self.policy.observation_space)
+            features, attention = self.policy.pi_features_extractor.features_and_attention(inputs)
             latent = self.policy.mlp_extractor.forward_actor(features)
             action = self.policy._get_action_dist_from_latent(latent).mode().numpy()
+            decision = None
+            if report:
+                value = self.policy.predict_values(inputs).squeeze(-1).numpy()
+                decision = Decision(value, attention.numpy() if self.observation == "humans" else None)
         if self.actions is not None:
-            return self.actions[action.astype(np.int64)]
-        return np.clip(action.astype(np.float64), -self.v_pref, self.v_pref)
+            return self.actions[action.astype(np.int64)], decision
+        return np.clip(action.astype(np.float64), -self.v_pref, self.v_pref), decision
 
 
 def load_ppo(name: str, path: str | Path, v_pref: float) -> PPORobot:

@@ -18,6 +18,7 @@ from torch import nn
 
 from crowdnav.envs.actions import holonomic_lattice
 from crowdnav.envs.observation import HUMAN, ROBOT
+from crowdnav.envs.rollout import Decision
 from crowdnav.policies.base import robot_fields
 from crowdnav.policies.features import joint_features
 from crowdnav.policies.transition import TransitionModel, TransitionName, make_transition
@@ -110,13 +111,20 @@ class ValuePlanner:
         rewards = rewards.reshape(e, a)
         return Lookahead(rewards + discount * values, rewards, values, attention)
 
-    def act_indices(self, obs: dict[str, np.ndarray]) -> np.ndarray:
-        """Index (E,) of the chosen lattice action in each env."""
-        best = self.lookahead(obs).scores.argmax(axis=1)
+    def choose(self, look: Lookahead) -> np.ndarray:
+        """Index (E,) of the chosen lattice action in each env: the best, or with probability
+        epsilon a random one."""
+        best = look.scores.argmax(axis=1)
         if self.epsilon > 0:
             explore = self.rng.random(best.shape[0]) < self.epsilon
             best = np.where(explore, self.rng.integers(0, len(self.actions), best.shape[0]), best)
         return best
 
     def act(self, obs: dict[str, np.ndarray]) -> np.ndarray:
-        return self.actions[self.act_indices(obs)]
+        return self.actions[self.choose(self.lookahead(obs))]
+
+    def decide(self, obs: dict[str, np.ndarray]) -> tuple[np.ndarray, Decision]:
+        """`act`, with the chosen actions' scores and the attention over the current humans."""
+        look = self.lookahead(obs, with_attention=True)
+        chosen = self.choose(look)
+        return self.actions[chosen], Decision(look.scores[np.arange(len(chosen)), chosen], look.attention)

@@ -8,13 +8,14 @@ from pathlib import Path
 import numpy as np
 
 
-
 @dataclass(frozen=True)
 class EpisodeRecord:
     """One episode of T steps with N humans and W walls.
 
     Shapes: robot_position, robot_velocity (T+1, 2); robot_heading (T+1,); human_position, human_velocity (T+1, N, 2);
     reward, min_gap, step_outcome (T,); human_radius, human_group (N,); walls (W, 4).
+    What the policy reported of its decisions, when the run recorded it (`Decision`): attention
+    (T, N) over the humans before each step, and value (T,) of each chosen action.
     """
 
     seed: int
@@ -34,6 +35,8 @@ class EpisodeRecord:
     reward: np.ndarray
     min_gap: np.ndarray
     step_outcome: np.ndarray
+    attention: np.ndarray | None = None
+    value: np.ndarray | None = None
 
     @property
     def steps(self) -> int:
@@ -54,7 +57,11 @@ class EpisodeRecord:
             "human_position": self.human_position, "human_velocity": self.human_velocity,
             "human_radius": self.human_radius, "human_group": self.human_group, "walls": self.walls,
             "reward": self.reward, "min_gap": self.min_gap, "step_outcome": self.step_outcome,
+            **{k: v for k, v in (("attention", self.attention), ("value", self.value)) if v is not None},
         }
+
+
+OPTIONAL_FIELDS = ("attention", "value")
 
 
 def save_record(record: EpisodeRecord, path: str | Path) -> None:
@@ -73,7 +80,7 @@ def load_record(path: str | Path) -> EpisodeRecord:
     except (OSError, ValueError) as err:
         raise ValueError(f"{path} is not an episode record: {err}") from None
     with data:
-        missing = [f for f in EpisodeRecord.__dataclass_fields__ if f not in data.files]
+        missing = [f for f in EpisodeRecord.__dataclass_fields__ if f not in data.files and f not in OPTIONAL_FIELDS]
         if missing:
             raise ValueError(f"{path} is not an episode record: missing {missing}")
         return EpisodeRecord(
@@ -86,5 +93,6 @@ def load_record(path: str | Path) -> EpisodeRecord:
             human_position=data["human_position"], human_velocity=data["human_velocity"],
             human_radius=data["human_radius"], human_group=data["human_group"], walls=data["walls"],
             reward=data["reward"], min_gap=data["min_gap"], step_outcome=data["step_outcome"],
+            **{f: data[f] for f in OPTIONAL_FIELDS if f in data.files},
         )
 
