@@ -23,11 +23,10 @@ def find_browser() -> tuple[str, str] | None:
 
 
 def start_browser():
-    """A Selenium Chrome driver on the system's chromium, logging the page's console."""
+    """A driver for the tests (see `launch`), or a skip (a failure under CROWDNAV_REQUIRE_BROWSER)."""
     found = find_browser()
     try:
-        from selenium import webdriver
-        from selenium.webdriver.chrome.service import Service
+        import selenium  # noqa: F401
     except ImportError:
         found = None
     if found is None:
@@ -35,7 +34,14 @@ def start_browser():
         if os.environ.get("CROWDNAV_REQUIRE_BROWSER"):
             pytest.fail(message + " (CROWDNAV_REQUIRE_BROWSER is set)")
         pytest.skip(message)
-    chromium, driver = found
+    return launch(*found)
+
+
+def launch(chromium: str, driver: str):
+    """A Selenium Chrome driver on the system's chromium, logging the page's console."""
+    from selenium import webdriver
+    from selenium.webdriver.chrome.service import Service
+
     options = webdriver.ChromeOptions()
     options.binary_location = chromium
     for flag in CHROMIUM_FLAGS:

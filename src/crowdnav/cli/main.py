@@ -139,7 +139,7 @@ def cmd_render(args: argparse.Namespace) -> int:
         record = load_record(source)
     except (ValueError, FileNotFoundError) as err:
         return _fail(str(err))
-    notes = {}
+    notes = {"attention": record.attention} if record.attention is not None else {}  # recorded by evaluate
     if args.policy is not None:
         from crowdnav.evaluation.annotate import annotate
         from crowdnav.policies import load_planner

@@ -163,7 +163,7 @@ def _markdown(title: str, stamp: str, sections: list) -> str:
 
 def _html_cell(text: str) -> str:
     value, bracket, interval = text.partition(" [")
-    return html.escape(value) + (f" <span class=ci>[{html.escape(interval)}</span>" if bracket else "")
+    return html.escape(value) + (f"<br><span class=ci>[{html.escape(interval)}</span>" if bracket else "")
 
 
 def _html(title: str, stamp: str, sections: list) -> str:
@@ -189,7 +189,7 @@ def _html(title: str, stamp: str, sections: list) -> str:
     style = ("body{font:14px/1.45 system-ui,sans-serif;margin:24px;color:#222;max-width:1200px}"
              "table{border-collapse:collapse}th,td{border:1px solid #ddd;padding:3px 8px;text-align:right}"
              "th:first-child,td:first-child,td:nth-child(2){text-align:left}th{background:#f3f3f3}"
-             ".ci{color:#777;font-size:12px;white-space:nowrap}td{white-space:nowrap}"
-             "img{max-width:100%;margin:4px 12px 4px 0;vertical-align:top}.stamp{color:#666}")
+             ".ci{color:#777;font-size:12px;white-space:nowrap}"
+             "img{max-width:48%;margin:4px 12px 4px 0;vertical-align:top}.stamp{color:#666}")
     return (f"<!DOCTYPE html>\n<html lang=en><head><meta charset=utf-8><title>{e(title)}</title>"
             f"<style>{style}</style></head><body>\n" + "\n".join(body) + "\n</body></html>\n")
