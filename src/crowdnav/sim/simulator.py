@@ -25,6 +25,7 @@ from crowdnav.sim.kinematics import KINEMATICS, Kinematics
 from crowdnav.sim.outcome import episode_end
 from crowdnav.sim.rewards import REWARDS, RewardFn
 from crowdnav.sim.scenarios import Scenario, make_scenario
+from crowdnav.sim.scenarios.base import sample_episode
 from crowdnav.sim.state import WorldState, empty_state, load_episode, rebuild_obstacles
 from crowdnav.sim.step_context import StepContext, step_context
 from crowdnav.sim.termination import TERMINATIONS, Termination
@@ -104,7 +105,7 @@ class CrowdSimulator:
         walled = []
         for env, seed in zip(env_ids, seeds):
             self.rngs[env] = np.random.default_rng(seed)
-            start = self.scenario.sample(self.rngs[env])
+            start = sample_episode(self.scenario, self.rngs[env])
             if start.walls.size or self.state.wall_active[env].any():
                 walled.append(env)
             load_episode(self.state, env, start, self.config.robot.visible)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from contextvars import ContextVar
 from typing import Callable, Protocol, TypeVar
 
 import numpy as np
@@ -27,50 +28,163 @@ class Scenario(Protocol):
 
 
 SCENARIOS: Registry[Scenario] = Registry("scenario")
-MAX_ATTEMPTS = 10_000
+MAX_ATTEMPTS = 10_000  # tries for one agent before the scene is drawn again
+RESTART_BUDGET = 20 * MAX_ATTEMPTS  # tries for all the redraws of one scene
 T = TypeVar("T")
 
 
+class PlacementError(ValueError):
+    """A crowd that does not fit its scenario."""
+
+
+class _Budget:
+    def __init__(self) -> None:
+        self.restarted = False  # the first draw is not limited, so that it is what it always was
+        self.tries = 0
+
+    def spend(self, tries: int = 1) -> int:
+        """Count up to `tries` tries; returns how many the budget allows (0 once the redraws have
+        used it up)."""
+        if not self.restarted:
+            return tries
+        allowed = max(0, min(tries, RESTART_BUDGET - self.tries))
+        self.tries += allowed
+        return allowed
+
+
+_budget: ContextVar[_Budget | None] = ContextVar("placement_budget", default=None)
+
+
+def sample_episode(scenario: Scenario, rng: np.random.Generator) -> EpisodeStart:
+    """`scenario.sample(rng)`, drawn again (from the same generator, so still one episode per seed)
+    when one agent cannot be placed; a crowd that does not fit fails once the redraws have spent
+    RESTART_BUDGET tries.
+
+    CrowdNav retries a human forever; restarting the scene instead never leaves a seed without an
+    episode where CrowdNav's rule can place one, and scenes that place at the first go draw the
+    same numbers as before.
+    """
+    budget = _Budget()
+    token = _budget.set(budget)
+    try:
+        while True:
+            try:
+                return scenario.sample(rng)
+            except PlacementError:
+                if budget.restarted and budget.tries >= RESTART_BUDGET:
+                    raise
+                budget.restarted = True
+    finally:
+        _budget.reset(token)
+
+
 def rejection_sample(draw: Callable[[], T], accept: Callable[[T], bool], what: str) -> T:
-    """Draw until `accept` holds; a crowd that cannot fit raises instead of looping forever."""
+    """Draw until `accept` holds; raises PlacementError after MAX_ATTEMPTS tries (or when the
+    redraws of `sample_episode` have spent their budget)."""
+    budget = _budget.get()
     for _ in range(MAX_ATTEMPTS):
+        if budget is not None and not budget.spend():
+            break
         value = draw()
         if accept(value):
             return value
-    raise ValueError(f"could not place {what} after {MAX_ATTEMPTS} tries: the scene is too crowded "
-                     "for its size (use fewer humans or a larger scenario)")
+    raise _crowded(what, budget)
+
+
+def _crowded(what: str, budget: _Budget | None) -> PlacementError:
+    redrawn = f" in any of the scene's redraws ({RESTART_BUDGET} tries)" if budget and budget.restarted else ""
+    return PlacementError(f"could not place {what}{redrawn}: the scene is too crowded for its size "
+                          "(use fewer humans or a larger scenario)")
+
+
+BLOCK = 128  # tries drawn at once by `rejection_sample_blocks`
+
+
+def rejection_sample_blocks(rng: np.random.Generator, width: int, screen: Callable[[np.ndarray], np.ndarray],
+                            build: Callable[[np.ndarray], T], accept: Callable[[T], bool], what: str) -> T:
+    """`rejection_sample` of `build(rng.random(width))`, with BLOCK tries drawn and screened at once.
+
+    `screen` maps the draws (K, width) to the tries (K,) that may pass; each one that does is built
+    and checked with `accept` like a single try, and the generator is then put where one try at
+    a time would have left it (PCG64 `advance`), so the episodes are exactly those of
+    `rejection_sample`, only faster in dense crowds.
+    """
+    if not hasattr(rng.bit_generator, "advance"):
+        return rejection_sample(lambda: build(rng.random(width)), accept, what)
+    budget = _budget.get()
+    tried = 0
+    while tried < MAX_ATTEMPTS:
+        size = min(BLOCK, MAX_ATTEMPTS - tried)
+        size = budget.spend(size) if budget is not None else size
+        if size == 0:
+            break
+        state = rng.bit_generator.state
+        draws = rng.random((size, width))
+        for k in np.flatnonzero(screen(draws)):
+            value = build(draws[k])
+            if accept(value):
+                rng.bit_generator.state = state
+                rng.bit_generator.advance(int(k + 1) * width)
+                return value
+        tried += size
+    raise _crowded(what, budget)
 
 
 class Placement:
     """Agents placed so far in one episode, for CrowdNav's rejection sampling."""
 
     def __init__(self, robot_position: np.ndarray, robot_goal: np.ndarray, robot_radius: float, clearance: float) -> None:
-        self.positions = [np.asarray(robot_position, dtype=float)]
-        self.goals = [np.asarray(robot_goal, dtype=float)]
-        self.radii = [robot_radius]
+        self._positions = np.zeros((8, 2))
+        self._goals = np.zeros((8, 2))
+        self._radii = np.zeros(8)
+        self.count = 0
         self.clearance = clearance
+        self.add(robot_position, robot_goal, robot_radius)
+
+    @property
+    def positions(self) -> np.ndarray:
+        return self._positions[: self.count]
+
+    @property
+    def goals(self) -> np.ndarray:
+        return self._goals[: self.count]
+
+    @property
+    def radii(self) -> np.ndarray:
+        return self._radii[: self.count]
 
     def start_is_free(self, position: np.ndarray, radius: float) -> bool:
         """CrowdNav's test: a new start keeps clear of every placed agent's start and goal."""
-        for p, g, r in zip(self.positions, self.goals, self.radii):
-            min_dist = radius + r + self.clearance
-            if np.linalg.norm(position - p) < min_dist or np.linalg.norm(position - g) < min_dist:
-                return False
-        return True
+        min_dist = radius + self.radii + self.clearance
+        return not ((_distance(self.positions, position) < min_dist) | (_distance(self.goals, position) < min_dist)).any()
+
+    def starts_are_free(self, points: np.ndarray, radius: float) -> np.ndarray:
+        """`start_is_free` of each of `points` (K, 2) at once."""
+        min_dist = radius + self.radii + self.clearance
+        clear = np.ones(len(points), dtype=bool)
+        for placed in (self.positions, self.goals):
+            d = points[:, None, :] - placed[None]
+            clear &= (np.sqrt(d[..., 0] * d[..., 0] + d[..., 1] * d[..., 1]) >= min_dist).all(axis=1)
+        return clear
 
     def goal_is_free(self, goal: np.ndarray, radius: float) -> bool:
-        return all(np.linalg.norm(goal - g) >= radius + r + self.clearance for g, r in zip(self.goals, self.radii))
+        return not (_distance(self.goals, goal) < radius + self.radii + self.clearance).any()
 
     def add(self, position: np.ndarray, goal: np.ndarray, radius: float) -> None:
-        self.positions.append(np.asarray(position, dtype=float))
-        self.goals.append(np.asarray(goal, dtype=float))
-        self.radii.append(radius)
+        if self.count == len(self._radii):
+            self._positions, self._goals = (np.concatenate([a, np.zeros_like(a)]) for a in (self._positions, self._goals))
+            self._radii = np.concatenate([self._radii, np.zeros_like(self._radii)])
+        self._positions[self.count], self._goals[self.count], self._radii[self.count] = position, goal, radius
+        self.count += 1
 
     def humans(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Starts (N, 2), goals (N, 2) and radii (N,) of the humans (everyone but the robot)."""
-        pos = np.array(self.positions[1:]).reshape(-1, 2)
-        goal = np.array(self.goals[1:]).reshape(-1, 2)
-        return pos, goal, np.array(self.radii[1:], dtype=float)
+        return self.positions[1:].copy(), self.goals[1:].copy(), self.radii[1:].copy()
+
+
+def _distance(points: np.ndarray, point: np.ndarray) -> np.ndarray:
+    d = points - point
+    return np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1])
 
 
 def human_attributes(rng: np.random.Generator, config: ScenarioConfig) -> tuple[float, float]:

@@ -5,19 +5,29 @@ from __future__ import annotations
 import numpy as np
 
 from crowdnav.sim.config import RobotConfig, ScenarioConfig
-from crowdnav.sim.scenarios.base import Placement, episode, human_attributes, rejection_sample
+from crowdnav.sim.scenarios.base import Placement, episode, human_attributes, rejection_sample_blocks
 from crowdnav.sim.state import EpisodeStart
 
 
 def place_circle_crosser(rng: np.random.Generator, placement: Placement, radius: float, v_pref: float,
                          circle_radius: float) -> None:
-    """Add one human on the circle with ±v_pref/2 noise in x and y, aiming at the antipode."""
-    def draw() -> np.ndarray:
-        angle = rng.random() * 2 * np.pi
-        noise = (rng.random(2) - 0.5) * v_pref
+    """Add one human on the circle with ±v_pref/2 noise in x and y, aiming at the antipode.
+
+    A try draws three numbers (angle, then the noise in x and y), as CrowdNav's loop does."""
+    def build(u: np.ndarray) -> np.ndarray:
+        angle = u[0] * 2 * np.pi
+        noise = (u[1:3] - 0.5) * v_pref
         return circle_radius * np.array([np.cos(angle), np.sin(angle)]) + noise
 
-    position = rejection_sample(draw, lambda p: placement.start_is_free(p, radius), "a circle crosser")
+    def screen(u: np.ndarray) -> np.ndarray:
+        angle = u[:, 0] * 2 * np.pi
+        points = circle_radius * np.stack([np.cos(angle), np.sin(angle)], axis=1) + (u[:, 1:3] - 0.5) * v_pref
+        # Exact checks follow for the tries that pass; a margin keeps a rounding difference between
+        # the batched and the single computation from hiding a try that would pass.
+        return placement.starts_are_free(points, radius - 1e-9)
+
+    position = rejection_sample_blocks(rng, 3, screen, build, lambda p: placement.start_is_free(p, radius),
+                                       "a circle crosser")
     placement.add(position, -position, radius)
 
 

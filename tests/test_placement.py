@@ -1,0 +1,68 @@
+"""Scene placement: CrowdNav's rejection rule, drawn in blocks with the same numbers, scenes
+redrawn instead of failing, and a clear error for crowds that cannot fit."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from crowdnav.presets import load_preset
+from crowdnav.sim.scenarios import make_scenario
+from crowdnav.sim.scenarios.base import Placement, PlacementError, rejection_sample, sample_episode
+from crowdnav.sim.scenarios.circle_crossing import place_circle_crosser
+from crowdnav.sim.splits import case_seed
+
+
+def one_try_at_a_time(rng, placement, radius, v_pref, circle_radius):
+    """CrowdNav's loop as it reads: angle, then noise, until the start is free."""
+    def draw():
+        angle = rng.random() * 2 * np.pi
+        noise = (rng.random(2) - 0.5) * v_pref
+        return circle_radius * np.array([np.cos(angle), np.sin(angle)]) + noise
+
+    position = rejection_sample(draw, lambda p: placement.start_is_free(p, radius), "a circle crosser")
+    placement.add(position, -position, radius)
+
+
+@pytest.mark.parametrize("humans", [5, 20])
+def test_block_sampling_draws_the_episodes_of_one_try_at_a_time(humans):
+    for seed in range(40):
+        placements, rngs = [], []
+        for place in (place_circle_crosser, one_try_at_a_time):
+            rng = np.random.default_rng(seed)
+            placement = Placement(np.array([0.0, -4.0]), np.array([0.0, 4.0]), 0.3, 0.2)
+            try:
+                for _ in range(humans):
+                    place(rng, placement, 0.3, 1.0, 4.0)
+            except PlacementError:  # both fail alike: a human with no free start in 10000 tries
+                pass
+            placements.append(placement.humans())
+            rngs.append(rng.random(3))  # the generator is left where the loop leaves it
+        for a, b in zip(*placements):
+            np.testing.assert_array_equal(a, b)
+        np.testing.assert_array_equal(*rngs)
+
+
+@pytest.mark.parametrize(("humans", "circle_radius"), [(20, 4.0), (50, 12.0)])
+def test_dense_crowds_place_in_every_test_case(humans, circle_radius):
+    # 20 humans on CrowdNav's 4 m circle failed 15 of the 500 test cases before scenes were redrawn.
+    config = load_preset("crowdnav", {"scenario.num_humans": humans, "scenario.circle_radius": circle_radius})
+    scenario = make_scenario(config.scenario, config.robot)
+    for k in range(500):
+        start = sample_episode(scenario, np.random.default_rng(case_seed(config.splits, "test", k)))
+        assert start.human_position.shape == (humans, 2)
+        everyone = np.concatenate([start.human_position, start.human_goal, [start.robot_position, start.robot_goal]])
+        gaps = np.linalg.norm(everyone[:, None] - everyone[None], axis=-1)
+        own = np.eye(len(everyone), dtype=bool)
+        own[np.arange(humans), np.arange(humans) + humans] = own[np.arange(humans) + humans, np.arange(humans)] = True
+        n = len(everyone)
+        own[n - 2, n - 1] = own[n - 1, n - 2] = True
+        assert gaps[~own].min() >= 0.3 + 0.3 + config.scenario.spawn_clearance - 1e-9
+
+
+def test_a_crowd_that_cannot_fit_gets_a_clear_error():
+    config = load_preset("crowdnav", {"scenario.num_humans": 60})  # 122 starts and goals on a 4 m circle
+    scenario = make_scenario(config.scenario, config.robot)
+    with pytest.raises(PlacementError, match="too crowded for its size .*fewer humans or a larger scenario"):
+        sample_episode(scenario, np.random.default_rng(0))
+    assert issubclass(PlacementError, ValueError)  # the CLI's usage errors
