@@ -30,10 +30,28 @@ def check_policy_options(args: argparse.Namespace) -> None:
         raise ValueError(f"--model applies to learned policies only; {args.policy} is scripted")
     if args.lookahead is not None and args.policy not in LEARNED_POLICIES:
         raise ValueError(f"--lookahead applies to the value-network planners ({', '.join(LEARNED_POLICIES)}) only")
+    if args.threads is not None:
+        if args.threads < 1:
+            raise ValueError(f"--threads must be at least 1, got {args.threads}")
+        if args.policy in SCRIPTED_POLICIES:
+            raise ValueError(f"--threads applies to learned policies only; {args.policy} is scripted and uses no torch")
+
+
+def set_torch_threads(args: argparse.Namespace) -> None:
+    """One intra-op thread unless asked: the networks are small, and on a busy host more threads
+    than free cores make each decision wait (SARL: 1 ms quiet, 72 ms median with 2 threads beside
+    another process on 2 cores)."""
+    from crowdnav.policies import SCRIPTED_POLICIES
+
+    if args.policy not in SCRIPTED_POLICIES:
+        import torch
+
+        torch.set_num_threads(args.threads or 1)
 
 
 def cmd_evaluate(args: argparse.Namespace) -> int:
     from crowdnav.evaluation.artifacts import check_output_dir
+    from crowdnav.policies import SCRIPTED_POLICIES
     from crowdnav.evaluation.evaluate import evaluate, split_seeds, write_evaluation
     from crowdnav.evaluation.summary import format_table
     from crowdnav.policies import make_policy
@@ -52,6 +70,7 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
             overrides["scenario.name"] = args.scenario
         config = load_preset(args.preset, overrides)
         seeds = split_seeds(config, args.split, args.episodes)
+        set_torch_threads(args)
         policy = make_policy(args.policy, config, args.safety_space, args.model, args.lookahead)  # fails fast
         result = evaluate(config, policy, seeds, batch_size=args.batch_size, progress=not args.quiet)
     except ValueError as err:  # also a crowd that does not fit its scenario
@@ -65,7 +84,8 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
         write_evaluation(out, result, config, {
             "policy": args.policy, "preset": args.preset, "split": args.split, "episodes": len(seeds),
             "safety_space": args.safety_space, "model": args.model,
-            "lookahead": getattr(getattr(policy, "transition", None), "name", None)})
+            "lookahead": getattr(getattr(policy, "transition", None), "name", None),
+            "torch_threads": None if args.policy in SCRIPTED_POLICIES else args.threads or 1})
         print(f"wrote {out / 'summary.json'}, {out / 'episodes.csv'} and {len(seeds)} records in {out / 'episodes'}")
     return 0
 
@@ -236,6 +256,9 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--lookahead", default=None, choices=("simulator", "constant_velocity"),
                     help="learned policies: how the planner predicts the humans (default: as the model was trained)")
     ev.add_argument("--batch-size", type=int, default=100, help="envs stepped together")
+    ev.add_argument("--threads", type=int, default=None,
+                    help="torch threads for learned policies (default 1: fastest for these small networks, "
+                         "and steady on a busy host)")
     ev.add_argument("--out", default=None, help="directory for summary.json, episodes.csv and records")
     ev.add_argument("--overwrite", action="store_true", help="replace an earlier evaluation in --out")
     ev.add_argument("-q", "--quiet", action="store_true", help="no progress bar")

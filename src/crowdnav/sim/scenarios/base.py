@@ -97,12 +97,14 @@ def _crowded(what: str, budget: _Budget | None) -> PlacementError:
                           "(use fewer humans or a larger scenario)")
 
 
-BLOCK = 128  # tries drawn at once by `rejection_sample_blocks`
+SINGLE_TRIES = 8  # `rejection_sample_blocks` tries one at a time first (sparse scenes need few),
+FIRST_BLOCK, LAST_BLOCK = 8, 256  # then draws blocks of doubling size
 
 
 def rejection_sample_blocks(rng: np.random.Generator, width: int, screen: Callable[[np.ndarray], np.ndarray],
                             build: Callable[[np.ndarray], T], accept: Callable[[T], bool], what: str) -> T:
-    """`rejection_sample` of `build(rng.random(width))`, with BLOCK tries drawn and screened at once.
+    """`rejection_sample` of `build(rng.random(width))`: after SINGLE_TRIES tries one at a time,
+    blocks of tries (8, 16, ... 256) are drawn and screened at once.
 
     `screen` maps the draws (K, width) to the tries (K,) that may pass; each one that does is built
     and checked with `accept` like a single try, and the generator is then put where one try at
@@ -112,9 +114,15 @@ def rejection_sample_blocks(rng: np.random.Generator, width: int, screen: Callab
     if not hasattr(rng.bit_generator, "advance"):
         return rejection_sample(lambda: build(rng.random(width)), accept, what)
     budget = _budget.get()
-    tried = 0
+    tried, block = 0, FIRST_BLOCK
+    for _ in range(SINGLE_TRIES if budget is None else budget.spend(SINGLE_TRIES)):
+        tried += 1
+        value = build(rng.random(width))
+        if accept(value):
+            return value
     while tried < MAX_ATTEMPTS:
-        size = min(BLOCK, MAX_ATTEMPTS - tried)
+        size = min(block, MAX_ATTEMPTS - tried)
+        block = min(2 * block, LAST_BLOCK)
         size = budget.spend(size) if budget is not None else size
         if size == 0:
             break
