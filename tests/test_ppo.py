@@ -132,3 +132,50 @@ def test_continuous_action_ppo_trains_and_evaluates(tmp_path):
     obs = CrowdNavVectorEnv(3, config=load_preset("group_strict"), observation="groups").reset(seed=0)[0]
     velocity = robot.act(obs)
     assert velocity.shape == (3, 2) and (abs(velocity) <= 1.0).all()
+
+
+class _Payload:
+    """Unpickling this creates a file: what a crafted checkpoint would do with SB3's PPO.load."""
+
+    def __init__(self, marker):
+        self.marker = str(marker)
+
+    def __reduce__(self):
+        return (open, (self.marker, "w"))
+
+
+def test_resume_reads_only_the_checkpoints_tensors(tmp_path):
+    import base64
+    import json
+    import pickle
+    import zipfile
+
+    config = load_ppo_config("smoke", "ppo_group", {"total_steps": 2048})
+    out = tmp_path / "run"
+    train_ppo(config, out, progress=False, stop_after=600)
+    checkpoint = out / CHECKPOINT_FILE
+    with zipfile.ZipFile(checkpoint) as archive:
+        saved = torch.load(archive.open("policy.pth"), weights_only=True)
+        files = {name: archive.read(name) for name in archive.namelist()}
+    # The resumed model starts from the checkpoint's weights.
+    from crowdnav.training.ppo import load_checkpoint, make_venv, new_model
+
+    model = new_model(config, make_venv(config, 0))
+    load_checkpoint(model, checkpoint)
+    for name, tensor in model.policy.state_dict().items():
+        torch.testing.assert_close(tensor, saved[name], rtol=0, atol=0)
+    # A crafted archive: its pickled data is never unpickled.
+    marker = tmp_path / "pwned"
+    data = json.loads(files["data"])
+    data["learning_rate"] = {":type:": "<class 'function'>",
+                             ":serialized:": base64.b64encode(pickle.dumps(_Payload(marker))).decode()}
+    files["data"] = json.dumps(data).encode()
+    with zipfile.ZipFile(checkpoint, "w") as archive:
+        for name, content in files.items():
+            archive.writestr(name, content)
+    train_ppo(config, out, resume=True, progress=False)
+    assert not marker.exists()
+    # A truncated checkpoint gets a message, not a traceback from inside SB3.
+    checkpoint.write_bytes(checkpoint.read_bytes()[:100])
+    with pytest.raises(ValueError, match="unreadable.*without --resume"):
+        train_ppo(config, out, resume=True, progress=False)

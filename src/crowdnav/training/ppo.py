@@ -235,6 +235,26 @@ def make_venv(config: PPOConfig, stage: int) -> SB3VecEnv:
                           observation=config.observation, max_humans=most)
 
 
+def new_model(config: PPOConfig, venv: SB3VecEnv) -> PPO:
+    return PPO("MultiInputPolicy", venv, n_steps=config.n_steps, batch_size=config.batch_size,
+               n_epochs=config.n_epochs, learning_rate=config.learning_rate, gamma=config.gamma,
+               gae_lambda=config.gae_lambda, clip_range=config.clip_range, ent_coef=config.ent_coef,
+               seed=config.seed, device="cpu",
+               policy_kwargs={"net_arch": list(config.net_arch), "features_extractor_class": AttentionExtractor,
+                              "features_extractor_kwargs": {"entities": config.observation}})
+
+
+def load_checkpoint(model: PPO, checkpoint: Path) -> None:
+    """The policy's and optimizer's tensors from SB3's checkpoint into `model`, built from the
+    run's own config: `set_parameters` reads only the tensor files (torch weights_only), never
+    the pickled part of the archive, so a crafted checkpoint cannot run code."""
+    try:
+        model.set_parameters(str(checkpoint), exact_match=True, device="cpu")
+    except (ValueError, KeyError, RuntimeError, OSError, EOFError) as err:
+        raise ValueError(f"{checkpoint} is unreadable ({err}): start the run again without --resume "
+                         "or in a new --out") from None
+
+
 def train_ppo(config: PPOConfig, out_dir: str | Path, resume: bool = False, progress: bool = True,
               tensorboard: bool = False, stop_after: int | None = None) -> Path:
     """Train a PPO robot into `out_dir` (model.pt best on validation, checkpoint.zip/.json,
@@ -254,19 +274,16 @@ def train_ppo(config: PPOConfig, out_dir: str | Path, resume: bool = False, prog
             raise ValueError("the checkpoint was written with another PPO config; pass the same options")
         state = RunState.model_validate_json(state_path.read_text())
         venv = make_venv(config, state.stage)
-        model = PPO.load(checkpoint, env=venv, device="cpu")
+        model = new_model(config, venv)
+        load_checkpoint(model, checkpoint)
+        model.num_timesteps = state.steps
         log.info("resumed %s at %d steps", out, state.steps)
     elif not resume and (state_path.exists() or (out / "metrics.csv").exists()):
         raise ValueError(f"{out} already holds a training run: pass --resume to continue it or pick a new --out")
     else:  # a new run, or one killed before its first checkpoint, which starts again
         state = RunState()
         venv = make_venv(config, 0)
-        model = PPO("MultiInputPolicy", venv, n_steps=config.n_steps, batch_size=config.batch_size,
-                    n_epochs=config.n_epochs, learning_rate=config.learning_rate, gamma=config.gamma,
-                    gae_lambda=config.gae_lambda, clip_range=config.clip_range, ent_coef=config.ent_coef,
-                    seed=config.seed, device="cpu",
-                    policy_kwargs={"net_arch": list(config.net_arch), "features_extractor_class": AttentionExtractor,
-                                   "features_extractor_kwargs": {"entities": config.observation}})
+        model = new_model(config, venv)
         write_text_atomic(out / "train_config.yaml", yaml.safe_dump(
             {"crowdnav_version": crowdnav.__version__, "ppo_config": config.model_dump(mode="json"),
              "target_setting": config.target_setting().model_dump(mode="json")}, sort_keys=False))
