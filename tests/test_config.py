@@ -65,3 +65,9 @@ def test_mixed_scenario_scales_crowdnavs_counts_to_num_humans():
     assert set(counts5) <= set(STATIC_COUNTS) | set(DYNAMIC_COUNTS)
     # Same draws, twice the crowd: each episode of 10 holds twice the humans of its episode of 5.
     assert counts10 == [2 * c for c in counts5] and max(counts10) == 10
+
+
+def test_a_time_step_longer_than_the_time_limit_is_refused():
+    with pytest.raises(ConfigError, match=r"time_step=100.0 s is longer than time_limit=24.0 s"):
+        load_preset("crowdnav", {"time_step": 100})
+    assert load_preset("crowdnav", {"time_step": 24.0}).time_step == 24.0

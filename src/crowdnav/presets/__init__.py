@@ -58,7 +58,8 @@ def validate(data: dict[str, Any], source: str) -> SimConfig:
         lines = []
         for e in err.errors():
             field = ".".join(str(p) for p in e["loc"])
-            lines.append(f"  {field}: {e['msg']}")
+            message = e["msg"].removeprefix("Value error, ")
+            lines.append(f"  {field}: {message}" if field else f"  {message}")
         raise ConfigError(f"invalid config from {source}:\n" + "\n".join(lines)) from None
 
 

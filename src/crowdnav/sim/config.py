@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, PositiveInt, SerializeAsAny, field_validator
+from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, PositiveInt, SerializeAsAny, field_validator, model_validator
 
 from crowdnav.sim.registry import ComponentConfig
 from crowdnav.sim.rewards import REWARDS, CrowdNavRewardConfig
@@ -127,6 +127,13 @@ class SimConfig(_Strict):
     discomfort_dist: float = Field(0.2, ge=0.0)  # metres: the metrics' "in danger" gap (CrowdNav's 0.2 m)
     splits: SplitConfig = SplitConfig()
     humans_regoal: bool = False  # a human who reaches its goal is given a new one
+
+    @model_validator(mode="after")
+    def _time_step_fits(self) -> SimConfig:
+        if self.time_limit is not None and self.time_step > self.time_limit:
+            raise ValueError(f"time_step={self.time_step} s is longer than time_limit={self.time_limit} s: "
+                             "an episode must last at least one step")
+        return self
 
     @field_validator("human_model", mode="before")
     @classmethod
