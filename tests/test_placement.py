@@ -66,3 +66,30 @@ def test_a_crowd_that_cannot_fit_gets_a_clear_error():
     with pytest.raises(PlacementError, match="too crowded for its size .*fewer humans or a larger scenario"):
         sample_episode(scenario, np.random.default_rng(0))
     assert issubclass(PlacementError, ValueError)  # the CLI's usage errors
+
+
+@pytest.mark.parametrize(("humans", "randomize"), [(5, False), (5, True), (20, False), (12, True)])
+def test_the_batched_kernel_draws_the_episodes_of_the_python_scenario(humans, randomize):
+    """CircleCrossing.sample_batch (numba, the simulator's path) against sample_episode on
+    CircleCrossing.sample, the reference: same scenes, generators left in the same state."""
+    config = load_preset("crowdnav", {"scenario.num_humans": humans, "scenario.randomize_attributes": randomize})
+    scenario = make_scenario(config.scenario, config.robot)
+    seeds = [case_seed(config.splits, "test", k) for k in range(300)]
+    rngs = [np.random.default_rng(s) for s in seeds]
+    batch = scenario.sample_batch(rngs)
+    for k, seed in enumerate(seeds):
+        rng = np.random.default_rng(seed)
+        start = sample_episode(scenario, rng)
+        np.testing.assert_array_equal(batch.human_position[k], start.human_position)
+        np.testing.assert_array_equal(batch.human_goal[k], start.human_goal)
+        np.testing.assert_array_equal(batch.human_radius[k], start.human_radius)
+        np.testing.assert_array_equal(batch.human_v_pref[k], start.human_v_pref)
+        np.testing.assert_array_equal(batch.robot_position, start.robot_position)
+        assert rngs[k].random() == rng.random()
+
+
+def test_the_batched_kernel_refuses_a_crowd_that_cannot_fit():
+    config = load_preset("crowdnav", {"scenario.num_humans": 60})
+    scenario = make_scenario(config.scenario, config.robot)
+    with pytest.raises(PlacementError, match="too crowded"):
+        scenario.sample_batch([np.random.default_rng(0)])

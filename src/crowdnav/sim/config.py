@@ -113,6 +113,12 @@ class SplitConfig(_Strict):
     test: PositiveInt = 500
 
 
+def check_time_step_fits(time_step: float, time_limit: float | None) -> None:
+    if time_limit is not None and time_step > time_limit:
+        raise ValueError(f"time_step={time_step} s is longer than time_limit={time_limit} s: "
+                         "an episode must last at least one step")
+
+
 class SimConfig(_Strict):
     """One crowd-navigation setting. Times in seconds."""
 
@@ -130,9 +136,7 @@ class SimConfig(_Strict):
 
     @model_validator(mode="after")
     def _time_step_fits(self) -> SimConfig:
-        if self.time_limit is not None and self.time_step > self.time_limit:
-            raise ValueError(f"time_step={self.time_step} s is longer than time_limit={self.time_limit} s: "
-                             "an episode must last at least one step")
+        check_time_step_fits(self.time_step, self.time_limit)
         return self
 
     @field_validator("human_model", mode="before")

@@ -33,5 +33,7 @@ def read_config_file(path: str | Path, model: type[M], error: type[ValueError], 
     try:
         return model.model_validate(data)
     except ValidationError as err:
-        problems = "; ".join(f"{'.'.join(str(p) for p in e['loc'])}: {e['msg']}" for e in err.errors())
+        problems = "; ".join(": ".join(filter(None, (".".join(str(p) for p in e["loc"]),
+                                                     e["msg"].removeprefix("Value error, "))))
+                             for e in err.errors())
         raise error(f"{path}: {problems}") from None

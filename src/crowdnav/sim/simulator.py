@@ -26,7 +26,7 @@ from crowdnav.sim.outcome import episode_end
 from crowdnav.sim.rewards import REWARDS, RewardFn
 from crowdnav.sim.scenarios import Scenario, make_scenario
 from crowdnav.sim.scenarios.base import sample_episode
-from crowdnav.sim.state import WorldState, empty_state, load_episode, rebuild_obstacles
+from crowdnav.sim.state import WorldState, empty_state, load_episode, load_episodes, rebuild_obstacles
 from crowdnav.sim.step_context import StepContext, step_context
 from crowdnav.sim.termination import TERMINATIONS, Termination
 
@@ -102,13 +102,20 @@ class CrowdSimulator:
         env_ids = list(range(self.num_envs)) if env_ids is None else list(env_ids)
         if len(seeds) != len(env_ids):
             raise ValueError(f"got {len(seeds)} seeds for {len(env_ids)} envs")
-        walled = []
-        for env, seed in zip(env_ids, seeds):
-            self.rngs[env] = np.random.default_rng(seed)
-            start = sample_episode(self.scenario, self.rngs[env])
-            if start.walls.size or self.state.wall_active[env].any():
-                walled.append(env)
-            load_episode(self.state, env, start, self.config.robot.visible)
+        walled = [env for env in env_ids if self.state.wall_active[env].any()]  # walls to clear
+        batched = getattr(self.scenario, "sample_batch", None)
+        if batched is not None and env_ids:
+            rngs = [np.random.default_rng(seed) for seed in seeds]
+            load_episodes(self.state, np.array(env_ids), batched(rngs), self.config.robot.visible)
+            for env, rng in zip(env_ids, rngs):
+                self.rngs[env] = rng
+        else:
+            for env, seed in zip(env_ids, seeds):
+                self.rngs[env] = np.random.default_rng(seed)
+                start = sample_episode(self.scenario, self.rngs[env])
+                if start.walls.size and env not in walled:
+                    walled.append(env)
+                load_episode(self.state, env, start, self.config.robot.visible)
         if walled:
             rebuild_obstacles(self.state, walled)
         self._stale[env_ids] = True

@@ -99,6 +99,46 @@ def empty_state(num_envs: int, max_humans: int, max_walls: int) -> WorldState:
     )
 
 
+@dataclass(frozen=True)
+class EpisodeStarts:
+    """Initial states of K episodes with the same N humans, no walls and one robot setting, as a
+    batched scenario draws them: human_position, human_goal (K, N, 2); human_radius,
+    human_v_pref (K, N); the humans start at rest and walk alone."""
+
+    human_position: np.ndarray
+    human_goal: np.ndarray
+    human_radius: np.ndarray
+    human_v_pref: np.ndarray
+    robot_position: np.ndarray  # (2,)
+    robot_goal: np.ndarray  # (2,)
+    robot_radius: float
+    robot_v_pref: float
+    robot_heading: float
+
+
+def load_episodes(state: WorldState, envs: np.ndarray, starts: EpisodeStarts, robot_visible: bool) -> None:
+    """`load_episode` for envs (K,) at once (obstacles not rebuilt)."""
+    n = starts.human_position.shape[1]
+    if n > state.max_humans:
+        raise ValueError(f"episode has {n} humans but the state holds at most {state.max_humans}")
+    for name in ("human_active", "human_position", "human_goal", "human_velocity", "walls", "wall_active"):
+        getattr(state, name)[envs] = 0
+    state.human_active[envs, :n] = True
+    state.human_position[envs, :n] = starts.human_position
+    state.human_goal[envs, :n] = starts.human_goal
+    state.human_radius[envs, :n] = starts.human_radius
+    state.human_v_pref[envs, :n] = starts.human_v_pref
+    state.human_group[envs] = -1
+    state.robot_position[envs] = starts.robot_position
+    state.robot_goal[envs] = starts.robot_goal
+    state.robot_velocity[envs] = 0.0
+    state.robot_radius[envs] = starts.robot_radius
+    state.robot_v_pref[envs] = starts.robot_v_pref
+    state.robot_heading[envs] = starts.robot_heading
+    state.robot_visible[envs] = robot_visible
+    state.time[envs] = 0.0
+
+
 def load_episode(state: WorldState, env: int, start: EpisodeStart, robot_visible: bool) -> None:
     """Write one episode's initial state into env `env` of `state` (obstacles not rebuilt)."""
     n, w = start.num_humans, start.walls.shape[0]

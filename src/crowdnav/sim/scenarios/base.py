@@ -42,14 +42,13 @@ class _Budget:
         self.restarted = False  # the first draw is not limited, so that it is what it always was
         self.tries = 0
 
-    def spend(self, tries: int = 1) -> int:
-        """Count up to `tries` tries; returns how many the budget allows (0 once the redraws have
-        used it up)."""
-        if not self.restarted:
-            return tries
-        allowed = max(0, min(tries, RESTART_BUDGET - self.tries))
-        self.tries += allowed
-        return allowed
+    def remaining(self) -> int:
+        """Tries the redraws may still make (unlimited before the first redraw)."""
+        return RESTART_BUDGET - self.tries if self.restarted else MAX_ATTEMPTS
+
+    def spend(self, tries: int) -> None:
+        if self.restarted:
+            self.tries += tries
 
 
 _budget: ContextVar[_Budget | None] = ContextVar("placement_budget", default=None)
@@ -71,7 +70,7 @@ def sample_episode(scenario: Scenario, rng: np.random.Generator) -> EpisodeStart
             try:
                 return scenario.sample(rng)
             except PlacementError:
-                if budget.restarted and budget.tries >= RESTART_BUDGET:
+                if budget.restarted and budget.remaining() <= 0:
                     raise
                 budget.restarted = True
     finally:
@@ -83,8 +82,10 @@ def rejection_sample(draw: Callable[[], T], accept: Callable[[T], bool], what: s
     redraws of `sample_episode` have spent their budget)."""
     budget = _budget.get()
     for _ in range(MAX_ATTEMPTS):
-        if budget is not None and not budget.spend():
-            break
+        if budget is not None:
+            if budget.remaining() <= 0:
+                break
+            budget.spend(1)
         value = draw()
         if accept(value):
             return value
@@ -115,17 +116,22 @@ def rejection_sample_blocks(rng: np.random.Generator, width: int, screen: Callab
         return rejection_sample(lambda: build(rng.random(width)), accept, what)
     budget = _budget.get()
     tried, block = 0, FIRST_BLOCK
-    for _ in range(SINGLE_TRIES if budget is None else budget.spend(SINGLE_TRIES)):
-        tried += 1
-        value = build(rng.random(width))
-        if accept(value):
-            return value
     while tried < MAX_ATTEMPTS:
-        size = min(block, MAX_ATTEMPTS - tried)
-        block = min(2 * block, LAST_BLOCK)
-        size = budget.spend(size) if budget is not None else size
-        if size == 0:
+        size = 1 if tried < SINGLE_TRIES else min(block, MAX_ATTEMPTS - tried)
+        if tried >= SINGLE_TRIES:
+            block = min(2 * block, LAST_BLOCK)
+        if budget is not None:
+            size = min(size, budget.remaining())
+        if size <= 0:
             break
+        if size == 1:
+            value = build(rng.random(width))
+            if budget is not None:
+                budget.spend(1)
+            if accept(value):
+                return value
+            tried += 1
+            continue
         state = rng.bit_generator.state
         draws = rng.random((size, width))
         for k in np.flatnonzero(screen(draws)):
@@ -133,7 +139,11 @@ def rejection_sample_blocks(rng: np.random.Generator, width: int, screen: Callab
             if accept(value):
                 rng.bit_generator.state = state
                 rng.bit_generator.advance(int(k + 1) * width)
+                if budget is not None:
+                    budget.spend(int(k + 1))
                 return value
+        if budget is not None:
+            budget.spend(size)
         tried += size
     raise _crowded(what, budget)
 

@@ -5,8 +5,11 @@ from __future__ import annotations
 import numpy as np
 
 from crowdnav.sim.config import RobotConfig, ScenarioConfig
-from crowdnav.sim.scenarios.base import Placement, episode, human_attributes, rejection_sample_blocks
-from crowdnav.sim.state import EpisodeStart
+from crowdnav.sim.pcg64 import read_state, write_state
+from crowdnav.sim.scenarios.base import (MAX_ATTEMPTS, RESTART_BUDGET, Placement, PlacementError, episode,
+                                         human_attributes, rejection_sample_blocks)
+from crowdnav.sim.scenarios.circle_crossing_kernel import sample_circle_crossings
+from crowdnav.sim.state import EpisodeStart, EpisodeStarts
 
 
 def place_circle_crosser(rng: np.random.Generator, placement: Placement, radius: float, v_pref: float,
@@ -52,6 +55,24 @@ class CircleCrossing:
 
     def place_human(self, rng: np.random.Generator, placement: Placement, radius: float, v_pref: float) -> None:
         place_circle_crosser(rng, placement, radius, v_pref, self.config.circle_radius)
+
+    def sample_batch(self, rngs: list[np.random.Generator]) -> EpisodeStarts:
+        """`sample_episode(self, rng)` for each generator, in one kernel call (the same episodes)."""
+        c, n = self.config, self.config.num_humans
+        words = np.stack([read_state(rng) for rng in rngs])
+        position, radius, v_pref = np.zeros((len(rngs), n, 2)), np.zeros((len(rngs), n)), np.zeros((len(rngs), n))
+        ok = sample_circle_crossings(words, n, c.circle_radius, c.randomize_attributes, c.human_radius,
+                                     c.human_v_pref, c.spawn_clearance, self.robot.radius, MAX_ATTEMPTS,
+                                     RESTART_BUDGET, position, radius, v_pref)
+        if not ok.all():
+            raise PlacementError(f"could not place a circle crosser in any of the scene's redraws ({RESTART_BUDGET} "
+                                 "tries): the scene is too crowded for its size (use fewer humans or a larger scenario)")
+        for rng, w in zip(rngs, words):
+            write_state(rng, w)
+        r = c.circle_radius
+        return EpisodeStarts(position, -position, radius, v_pref, robot_position=np.array([0.0, -r]),
+                             robot_goal=np.array([0.0, r]), robot_radius=self.robot.radius,
+                             robot_v_pref=self.robot.v_pref, robot_heading=np.pi / 2)
 
     def new_goal(self, rng: np.random.Generator, position: np.ndarray) -> np.ndarray:
         angle = rng.random() * 2 * np.pi

@@ -6,9 +6,10 @@ from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, SerializeAsAny, field_validator
+from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, SerializeAsAny, field_validator, model_validator
 
-from crowdnav.sim.config import HumanModelConfig, ORCAConfig, RobotConfig, ScenarioConfig, SimConfig
+from crowdnav.sim.config import (HumanModelConfig, ORCAConfig, RobotConfig, ScenarioConfig, SimConfig,
+                                 check_time_step_fits)
 from crowdnav.sim.config_file import read_config_file
 from crowdnav.sim.state import EpisodeStart
 
@@ -53,6 +54,11 @@ class ScenarioFile(_Strict):
         from crowdnav.sim.humans import HUMAN_MODELS  # late: human models import the config module
 
         return HUMAN_MODELS.parse(value)
+
+    @model_validator(mode="after")
+    def _time_step_fits(self) -> ScenarioFile:
+        check_time_step_fits(self.time_step, self.time_limit)
+        return self
 
     def sim_config(self) -> SimConfig:
         """The simulation setting this file implies (its scenario is replaced by `FixedScenario`)."""

@@ -22,6 +22,8 @@ def place_square_crosser(rng: np.random.Generator, placement: Placement, radius:
 class SquareCrossing(CircleCrossing):
     """Robot from (0, -R) to (0, R) (R = circle_radius); humans cross a square of side `square_width`."""
 
+    sample_batch = None  # the batched kernel places circle crossers only
+
     def place_human(self, rng: np.random.Generator, placement: Placement, radius: float, v_pref: float) -> None:
         place_square_crosser(rng, placement, radius, self.config.square_width)
 
