@@ -1,0 +1,86 @@
+"""Steady-state cost of an env-step, autoresets included: CrowdNavVectorEnv with the batched
+reset kernel against the per-env Python scenario path, in one run, and the single CrowdNavEnv.
+
+After a warm-up long enough for the episodes to end at scattered steps, the steps are timed in
+chunks; the table gives min / median / max over the chunks (µs per env-step) and the ratio of
+the medians. Random lattice actions, ORCA humans, circle crossing (5 humans on CrowdNav's 4 m
+circle; 50 on a 20 m circle).
+
+    python benchmarks/bench_steady_state.py [--chunks 30]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import time
+
+import numpy as np
+
+from common import machine
+from crowdnav.envs import CrowdNavEnv, CrowdNavVectorEnv
+
+SETTINGS = {5: {"scenario.num_humans": 5}, 50: {"scenario.num_humans": 50, "scenario.circle_radius": 20.0}}
+
+
+def chunk_times(step, steps_per_chunk: int, chunks: int, env_steps_per_step: int) -> list[float]:
+    times = []
+    for _ in range(chunks):
+        start = time.perf_counter()
+        for _ in range(steps_per_chunk):
+            step()
+        times.append((time.perf_counter() - start) / (steps_per_chunk * env_steps_per_step) * 1e6)
+    return times
+
+
+def vector_env(humans: int, envs: int, batched: bool, warmup: int, chunks: int) -> list[float]:
+    vec = CrowdNavVectorEnv(num_envs=envs, overrides=SETTINGS[humans])
+    if not batched:
+        vec.sim.scenario.sample_batch = None  # the per-env Python path (sample_episode) instead
+    vec.reset(seed=0)
+    rng = np.random.default_rng(0)
+    step = lambda: vec.step(rng.integers(0, 81, envs))  # noqa: E731
+    for _ in range(warmup):
+        step()
+    return chunk_times(step, 10, chunks, envs)
+
+
+def single_env(humans: int, warmup: int, chunks: int) -> list[float]:
+    env = CrowdNavEnv(overrides=SETTINGS[humans])
+    env.reset(seed=0)
+    rng = np.random.default_rng(0)
+
+    def step():
+        _, _, terminated, truncated, _ = env.step(int(rng.integers(81)))
+        if terminated or truncated:
+            env.reset()
+
+    for _ in range(warmup):
+        step()
+    return chunk_times(step, 200, chunks, 1)
+
+
+def spread(values: list[float]) -> str:
+    return f"{min(values):.2f} / {statistics.median(values):.2f} / {max(values):.2f}"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--chunks", type=int, default=30)
+    parser.add_argument("--envs", type=int, default=1024)
+    args = parser.parse_args()
+    print(f"{machine()}, load average {os.getloadavg()[0]:.2f} before the runs")
+    print("| env | humans | envs | reset path | µs per env-step (min / median / max) | per-env path / batched |")
+    print("|---|---|---|---|---|---|")
+    for humans in SETTINGS:
+        batched = vector_env(humans, args.envs, True, 200, args.chunks)
+        python = vector_env(humans, args.envs, False, 200, args.chunks)
+        ratio = statistics.median(python) / statistics.median(batched)
+        print(f"| VectorEnv | {humans} | {args.envs} | batched kernel | {spread(batched)} | {ratio:.2f} |")
+        print(f"| VectorEnv | {humans} | {args.envs} | per env (Python) | {spread(python)} | |", flush=True)
+    print(f"| Env | 5 | 1 | batched kernel | {spread(single_env(5, 500, args.chunks))} | |")
+
+
+if __name__ == "__main__":
+    main()
