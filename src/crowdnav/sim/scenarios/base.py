@@ -115,23 +115,23 @@ def rejection_sample_blocks(rng: np.random.Generator, width: int, screen: Callab
     if not hasattr(rng.bit_generator, "advance"):
         return rejection_sample(lambda: build(rng.random(width)), accept, what)
     budget = _budget.get()
-    tried, block = 0, FIRST_BLOCK
-    while tried < MAX_ATTEMPTS:
-        size = 1 if tried < SINGLE_TRIES else min(block, MAX_ATTEMPTS - tried)
-        if tried >= SINGLE_TRIES:
-            block = min(2 * block, LAST_BLOCK)
+
+    def allowed(tries: int) -> int:
+        return tries if budget is None else min(tries, budget.remaining())
+
+    def spend(tries: int) -> None:
         if budget is not None:
-            size = min(size, budget.remaining())
-        if size <= 0:
-            break
-        if size == 1:
-            value = build(rng.random(width))
-            if budget is not None:
-                budget.spend(1)
-            if accept(value):
-                return value
-            tried += 1
-            continue
+            budget.spend(tries)
+
+    tried = 0
+    while tried < SINGLE_TRIES and allowed(1):
+        tried += 1
+        spend(1)
+        value = build(rng.random(width))
+        if accept(value):
+            return value
+    block = FIRST_BLOCK
+    while (size := allowed(min(block, MAX_ATTEMPTS - tried))) > 0:
         state = rng.bit_generator.state
         draws = rng.random((size, width))
         for k in np.flatnonzero(screen(draws)):
@@ -139,12 +139,11 @@ def rejection_sample_blocks(rng: np.random.Generator, width: int, screen: Callab
             if accept(value):
                 rng.bit_generator.state = state
                 rng.bit_generator.advance(int(k + 1) * width)
-                if budget is not None:
-                    budget.spend(int(k + 1))
+                spend(int(k + 1))
                 return value
-        if budget is not None:
-            budget.spend(size)
+        spend(size)
         tried += size
+        block = min(2 * block, LAST_BLOCK)
     raise _crowded(what, budget)
 
 
