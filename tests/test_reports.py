@@ -83,3 +83,5 @@ def test_report_plots_a_training_log_and_keeps_an_existing_report(orca_run, tmp_
     assert "[orca: replay its 6 episodes](viewers/00_orca.html)" in markdown and (out / "viewers" / "00_orca.html").is_file()
     assert main(["report", str(orca_run), "--out", str(out)]) == 2
     assert "--overwrite" in capsys.readouterr().err
+    assert main(["report", str(training), "--out", str(out), "--overwrite"]) == 0
+    assert not list((out / "viewers").glob("*.html"))  # the earlier report's viewer is gone with it

@@ -38,9 +38,9 @@ def check_policy_options(args: argparse.Namespace) -> None:
 
 
 def set_torch_threads(args: argparse.Namespace) -> None:
-    """One intra-op thread unless asked: the networks are small, and on a busy host more threads
-    than free cores make each decision wait (SARL: 1 ms quiet, 72 ms median with 2 threads beside
-    another process on 2 cores)."""
+    """One intra-op torch thread unless asked: on a busy host more threads than free cores make
+    every decision wait (BENCHMARKS.md: `evaluate --policy sarl` 3.9x slower with 2 threads beside
+    one busy process on 2 cores, unchanged with 1)."""
     from crowdnav.policies import SCRIPTED_POLICIES
 
     if args.policy not in SCRIPTED_POLICIES:
@@ -51,10 +51,9 @@ def set_torch_threads(args: argparse.Namespace) -> None:
 
 def cmd_evaluate(args: argparse.Namespace) -> int:
     from crowdnav.evaluation.artifacts import check_output_dir
-    from crowdnav.policies import SCRIPTED_POLICIES
     from crowdnav.evaluation.evaluate import evaluate, split_seeds, write_evaluation
     from crowdnav.evaluation.summary import format_table
-    from crowdnav.policies import make_policy
+    from crowdnav.policies import SCRIPTED_POLICIES, make_policy
     from crowdnav.presets import load_preset, parse_override
 
     try:

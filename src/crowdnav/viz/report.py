@@ -97,10 +97,13 @@ def _successes(run: EvaluationRun, column: str) -> np.ndarray:
 
 
 def write_report(paths: list[str | Path], out: str | Path) -> tuple[Path, Path]:
-    """Write report.html, report.md, figures/*.png and viewers/*.html to `out`."""
+    """Write report.html, report.md, figures/*.png and viewers/*.html to `out`, replacing the
+    figures and viewers of an earlier report there."""
     runs = collect_runs(paths)
     out = Path(out)
     figures = out / "figures"
+    for stale in [*figures.glob("*.png"), *(out / "viewers").glob("*.html")]:  # of an earlier report here
+        stale.unlink()
     evaluated = [r for r in runs if r.evaluation is not None]
     sections: list[tuple[str, list[tuple[str, Any]]]] = []  # (title, [(kind, content)])
     sources = [("list", [f"{r.name}: {r.path}" + (f" ({r.evaluation.title()})" if r.evaluation else "")
