@@ -31,7 +31,7 @@ def reference(policy: str) -> tuple[list[str], dict[str, float]]:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("policy", ["orca", "cadrl", "lstm_rl", "sarl", "lm_sarl", "ppo_group"])
+@pytest.mark.parametrize("policy", ["orca", "cadrl", "lstm_rl", "sarl", "lm_sarl", "ppo", "ppo_group"])
 def test_shipped_result_is_reproduced_exactly(policy, tmp_path):
     argv, expected = reference(policy)
     assert main(argv + ["--out", str(tmp_path), "--quiet"]) == 0

@@ -6,7 +6,7 @@
 policy: orca
 evaluate: {preset: group_strict, episodes: 100}
 grid:
-  policy: [orca, social_force, sarl, lm_sarl, ppo_group]
+  policy: [orca, social_force, sarl, lm_sarl, ppo, ppo_group]
   crowd:
     - {env.scenario.num_humans: 5, env.scenario.num_groups: 1, env.scenario.circle_radius: 5.0, env.time_limit: 30.0}
     - {env.scenario.num_humans: 10, env.scenario.num_groups: 3, env.scenario.circle_radius: 5.0, env.time_limit: 30.0}
