@@ -223,7 +223,7 @@ def test_train_and_evaluate_ppo_group_from_the_command_line(tmp_path):
 
     run = tmp_path / "run"
     assert main(["train", "--policy", "ppo_group", "--preset", "smoke", "--out", str(run), "-q"]) == 0
-    assert {"model.pt", "checkpoint.zip", "checkpoint.json", "metrics.csv", "train_config.yaml"} <= {
+    assert {"model.pt", "checkpoint.pt", "checkpoint.json", "metrics.csv", "train_config.yaml"} <= {
         p.name for p in run.iterdir()}
     assert main(["train", "--policy", "ppo_group", "--preset", "smoke", "--out", str(run), "-q"]) == 2  # no --resume
     out = tmp_path / "eval"

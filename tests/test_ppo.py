@@ -135,7 +135,7 @@ def test_continuous_action_ppo_trains_and_evaluates(tmp_path):
 
 
 class _Payload:
-    """Unpickling this creates a file: what a crafted checkpoint would do with SB3's PPO.load."""
+    """Unpickling this creates a file: what a crafted checkpoint would do with a pickle loader."""
 
     def __init__(self, marker):
         self.marker = str(marker)
@@ -144,38 +144,42 @@ class _Payload:
         return (open, (self.marker, "w"))
 
 
-def test_resume_reads_only_the_checkpoints_tensors(tmp_path):
-    import base64
-    import json
+def test_an_interrupted_run_resumes_exactly(tmp_path):
+    """Stopped twice and resumed, a run ends with the uninterrupted run's weights and log rows."""
+    config = load_ppo_config("smoke", "ppo_group", {"total_steps": 4096, "val_every_steps": 1024,
+                                                    "val_episodes": 5})
+    train_ppo(config, tmp_path / "whole", progress=False)
+    parts = tmp_path / "parts"
+    train_ppo(config, parts, progress=False, stop_after=1100)
+    train_ppo(config, parts, resume=True, progress=False, stop_after=2600)
+    train_ppo(config, parts, resume=True, progress=False)
+    whole = torch.load(tmp_path / "whole" / "model.pt", weights_only=True)["state_dict"]
+    resumed = torch.load(parts / "model.pt", weights_only=True)["state_dict"]
+    for name in whole:
+        torch.testing.assert_close(resumed[name], whole[name], rtol=0, atol=0)
+    final = [torch.load(d / CHECKPOINT_FILE, weights_only=True)["policy"] for d in (tmp_path / "whole", parts)]
+    for name in final[0]:
+        torch.testing.assert_close(final[1][name], final[0][name], rtol=0, atol=0)
+
+    def rows(run):
+        lines = (run / "metrics.csv").read_text().splitlines()
+        return [line.rsplit(",", 1)[0] for line in lines]  # all but the wall-clock seconds
+
+    assert rows(parts) == rows(tmp_path / "whole") and len(rows(parts)) == 1 + 5  # header, 5 validations
+
+
+def test_resume_never_unpickles_and_explains_a_bad_checkpoint(tmp_path):
     import pickle
-    import zipfile
 
     config = load_ppo_config("smoke", "ppo_group", {"total_steps": 2048})
     out = tmp_path / "run"
     train_ppo(config, out, progress=False, stop_after=600)
     checkpoint = out / CHECKPOINT_FILE
-    with zipfile.ZipFile(checkpoint) as archive:
-        saved = torch.load(archive.open("policy.pth"), weights_only=True)
-        files = {name: archive.read(name) for name in archive.namelist()}
-    # The resumed model starts from the checkpoint's weights.
-    from crowdnav.training.ppo import load_checkpoint, make_venv, new_model
-
-    model = new_model(config, make_venv(config, 0))
-    load_checkpoint(model, checkpoint)
-    for name, tensor in model.policy.state_dict().items():
-        torch.testing.assert_close(tensor, saved[name], rtol=0, atol=0)
-    # A crafted archive: its pickled data is never unpickled.
     marker = tmp_path / "pwned"
-    data = json.loads(files["data"])
-    data["learning_rate"] = {":type:": "<class 'function'>",
-                             ":serialized:": base64.b64encode(pickle.dumps(_Payload(marker))).decode()}
-    files["data"] = json.dumps(data).encode()
-    with zipfile.ZipFile(checkpoint, "w") as archive:
-        for name, content in files.items():
-            archive.writestr(name, content)
-    train_ppo(config, out, resume=True, progress=False)
+    checkpoint.write_bytes(pickle.dumps(_Payload(marker)))  # a crafted checkpoint
+    with pytest.raises(ValueError, match="not a readable crowdnav checkpoint"):
+        train_ppo(config, out, resume=True, progress=False)
     assert not marker.exists()
-    # A truncated checkpoint gets a message, not a traceback from inside SB3.
-    checkpoint.write_bytes(checkpoint.read_bytes()[:100])
-    with pytest.raises(ValueError, match="unreadable.*without --resume"):
+    checkpoint.write_bytes(b"")  # a truncated one
+    with pytest.raises(ValueError, match="not a readable crowdnav checkpoint"):
         train_ppo(config, out, resume=True, progress=False)

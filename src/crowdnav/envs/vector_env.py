@@ -6,6 +6,7 @@ episodes through it.
 
 from __future__ import annotations
 
+from dataclasses import fields
 from typing import Any, Sequence
 
 import gymnasium as gym
@@ -17,7 +18,9 @@ from crowdnav.envs.actions import action_table, continuous_space
 from crowdnav.envs.observation import PRIVILEGED_KEY, BIG, ObservationBuilder, make_observation, unbatch
 from crowdnav.presets import load_preset
 from crowdnav.sim.config import SimConfig
+from crowdnav.sim.obstacles import build_obstacles
 from crowdnav.sim.outcome import outcome_names
+from crowdnav.sim.pcg64 import generator_from_state, generator_state
 from crowdnav.sim.simulator import Components, CrowdSimulator, StepResult
 from crowdnav.sim.splits import case_seed, random_train_seed
 from crowdnav.sim.state import WorldState
@@ -119,6 +122,29 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
         if config.robot.kinematics != self.config.robot.kinematics or config.robot.v_pref != self.config.robot.v_pref:
             raise ValueError("the new setting changes the robot's kinematics or speed, which the action space fixes")
         self.config, self.sim = config, sim
+
+    def snapshot(self) -> dict[str, Any]:
+        """Everything that decides what the env does next, as arrays and ints (an exact resume of
+        training restores it with `restore`)."""
+        s = self.sim.state
+        return {"world": {f.name: getattr(s, f.name).copy() for f in fields(s) if f.name != "obstacles"},
+                "ended": self._ended.copy(), "episode_seeds": self.episode_seeds.copy(),
+                "rngs": [generator_state(r) for r in self.sim.rngs], "seed_rng": generator_state(self._seed_rng)}
+
+    def restore(self, snapshot: dict[str, Any]) -> None:
+        """Put the env back where `snapshot` was taken (same setting and number of envs)."""
+        s = self.sim.state
+        for name, value in snapshot["world"].items():
+            current = getattr(s, name)
+            if current.shape != np.shape(value):
+                raise ValueError(f"the snapshot's {name} has shape {np.shape(value)}, the env's {current.shape}")
+            current[...] = value
+        s.obstacles = build_obstacles(s.walls, s.wall_active)
+        self.sim.rngs = [generator_from_state(v) for v in snapshot["rngs"]]
+        self.sim.forget_planned()
+        self._seed_rng = generator_from_state(snapshot["seed_rng"])
+        self._ended[...] = snapshot["ended"]
+        self.episode_seeds[...] = snapshot["episode_seeds"]
 
     @property
     def state(self) -> WorldState:

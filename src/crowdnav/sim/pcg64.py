@@ -25,6 +25,21 @@ def read_state(rng: np.random.Generator) -> np.ndarray:
     return np.array([s >> 64, s & MASK64, inc >> 64, inc & MASK64], dtype=np.uint64)
 
 
+def generator_state(rng: np.random.Generator) -> list[int]:
+    """A PCG64 generator's whole state as plain ints (state, increment, has_uint32, uinteger)."""
+    state = rng.bit_generator.state
+    if state["bit_generator"] != "PCG64":
+        raise TypeError(f"expected a PCG64 generator, got {state['bit_generator']}")
+    return [state["state"]["state"], state["state"]["inc"], state["has_uint32"], state["uinteger"]]
+
+
+def generator_from_state(values: list[int]) -> np.random.Generator:
+    bit_generator = np.random.PCG64()
+    bit_generator.state = {"bit_generator": "PCG64", "state": {"state": int(values[0]), "inc": int(values[1])},
+                           "has_uint32": int(values[2]), "uinteger": int(values[3])}
+    return np.random.Generator(bit_generator)
+
+
 def write_state(rng: np.random.Generator, words: np.ndarray) -> None:
     state = rng.bit_generator.state
     state["state"] = {"state": (int(words[0]) << 64) | int(words[1]), "inc": (int(words[2]) << 64) | int(words[3])}

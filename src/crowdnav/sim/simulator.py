@@ -120,6 +120,10 @@ class CrowdSimulator:
             rebuild_obstacles(self.state, walled)
         self._stale[env_ids] = True
 
+    def forget_planned(self) -> None:
+        """The humans' next velocities are planned afresh (after the state was changed from outside)."""
+        self._stale[:] = True
+
     def planned_human_velocity(self, envs: np.ndarray | None = None) -> np.ndarray:
         """The velocities (E, N, 2) the humans take on the next step (zeros for padding), computed
         once from the current state for the `envs` mask (all by default) and reused by `step`."""

@@ -4,7 +4,10 @@ Read top to bottom: `train_ppo` builds the SB3 VecEnv over `CrowdNavVectorEnv` (
 kernel step for all envs), the actor-critic with the attention extractor over humans (`ppo`) or
 over the reduced group state (`ppo_group`), and one callback that, after each rollout, advances the
 curriculum, validates on the target setting (keeping the best model as model.pt), logs
-metrics.csv and writes the resumable checkpoint.
+metrics.csv. The checkpoint is written once the rollout's update is done (at the next rollout's
+start, or the end): then the policy, the optimizer, torch's and NumPy's generators (action
+sampling, minibatch order) and the envs are exactly what the next rollout starts from, so a
+resumed run is the uninterrupted one.
 """
 
 from __future__ import annotations
@@ -33,11 +36,12 @@ from crowdnav.presets import ConfigError, apply_overrides, load_preset
 from crowdnav.sim.config import SimConfig
 from crowdnav.sim.metrics import episode_metrics
 from crowdnav.sim.splits import case_seed
+from crowdnav.training.checkpoint import read_checkpoint
 from crowdnav.training.run_log import RunLog
 
 log = logging.getLogger(__name__)
-CHECKPOINT_FILE = "checkpoint.zip"  # SB3's model with optimizer state
-STATE_FILE = "checkpoint.json"  # where the run stands: steps, stage, best score
+CHECKPOINT_FILE = "checkpoint.pt"  # policy, optimizer, generators and envs: all an exact resume needs
+STATE_FILE = "checkpoint.json"  # a readable copy of where the run stands: steps, stage, best score
 PPO_LOG_FIELDS = ["phase", "steps", "stage", "val_success", "val_collision", "val_intrusion", "val_timeout",
                   "val_time_to_goal", "val_return", "stage_success", "seconds"]
 
@@ -163,6 +167,7 @@ class RunCallback(BaseCallback):
         self.bar = tqdm(total=config.total_steps, initial=state.steps, desc="PPO steps", unit="step",
                         disable=not progress)
         self.clock = time.perf_counter()
+        self.pending = False  # a rollout ended: checkpoint once its update is done
 
     def _on_step(self) -> bool:
         self.bar.update(self.venv.num_envs)
@@ -200,8 +205,12 @@ class RunCallback(BaseCallback):
         self.bar.set_postfix(val_success=row["val_success"], stage=row["stage"])
         if promote:
             self.advance()
-        self.save_checkpoint()
+        self.pending = True
         self.clock = time.perf_counter()
+
+    def _on_rollout_start(self) -> None:
+        if self.pending:
+            self.save_checkpoint()
 
     def stage_name(self) -> str:
         c, s = self.config, self.state
@@ -217,13 +226,69 @@ class RunCallback(BaseCallback):
         self.model._last_episode_starts = np.ones(self.venv.num_envs, dtype=bool)
 
     def save_checkpoint(self) -> None:
-        tmp = self.out / f".{CHECKPOINT_FILE}.tmp.zip"
-        self.model.save(tmp)
-        tmp.replace(self.out / CHECKPOINT_FILE)
+        self.pending = False
+        save_atomic(checkpoint_state(self.model, self.venv, self.state), self.out / CHECKPOINT_FILE)
         write_text_atomic(self.out / STATE_FILE, self.state.model_dump_json())
+        self.clock = time.perf_counter()
 
     def _on_training_end(self) -> None:
+        if self.pending:
+            self.save_checkpoint()
         self.bar.close()
+
+
+def _tensors(value: Any) -> Any:
+    """Arrays as tensors, recursively, so that torch's weights_only loader reads them back."""
+    if isinstance(value, np.ndarray):
+        return torch.from_numpy(value.astype(np.int64) if value.dtype == np.uint32 else value.copy())
+    if isinstance(value, dict):
+        return {k: _tensors(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_tensors(v) for v in value]
+    return value
+
+
+def _arrays(value: Any) -> Any:
+    if isinstance(value, torch.Tensor):
+        return value.numpy()
+    if isinstance(value, dict):
+        return {k: _arrays(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_arrays(v) for v in value]
+    return value
+
+
+def checkpoint_state(model: PPO, venv: SB3VecEnv, state: RunState) -> dict[str, Any]:
+    numpy_rng = np.random.get_state(legacy=False)  # SB3 draws the minibatch order from it
+    return _tensors({
+        "run_state": state.model_dump(), "num_timesteps": int(model.num_timesteps),
+        "policy": model.policy.state_dict(), "optimizer": model.policy.optimizer.state_dict(),
+        "torch_rng": torch.get_rng_state(), "numpy_rng": numpy_rng, "env": venv.env.snapshot(),
+        "episode_starts": np.asarray(model._last_episode_starts, dtype=bool),
+    })
+
+
+def resume_model(config: PPOConfig, checkpoint: Path) -> tuple[PPO, SB3VecEnv, RunState]:
+    """The model, envs and run state exactly as the checkpoint left them."""
+    saved = _arrays(read_checkpoint(checkpoint))
+    try:
+        state = RunState.model_validate(saved["run_state"])
+        venv = make_venv(config, state.stage)
+        model = new_model(config, venv)
+        model.policy.load_state_dict({k: torch.from_numpy(v) for k, v in saved["policy"].items()})
+        model.policy.optimizer.load_state_dict(_tensors(saved["optimizer"]))
+        venv.env.restore(saved["env"])
+        numpy_rng = saved["numpy_rng"]
+        numpy_rng["state"]["key"] = numpy_rng["state"]["key"].astype(np.uint32)
+        np.random.set_state(numpy_rng)
+        torch.set_rng_state(torch.from_numpy(saved["torch_rng"]))
+    except (KeyError, TypeError, ValueError, RuntimeError) as err:
+        raise ValueError(f"{checkpoint} does not fit this run ({type(err).__name__}: {err}): start it again "
+                         "without --resume or in a new --out") from None
+    model._last_obs = venv.env.observe()
+    model._last_episode_starts = saved["episode_starts"]
+    model.num_timesteps = int(saved["num_timesteps"])
+    return model, venv, state
 
 
 def make_venv(config: PPOConfig, stage: int) -> SB3VecEnv:
@@ -244,41 +309,30 @@ def new_model(config: PPOConfig, venv: SB3VecEnv) -> PPO:
                               "features_extractor_kwargs": {"entities": config.observation}})
 
 
-def load_checkpoint(model: PPO, checkpoint: Path) -> None:
-    """The policy's and optimizer's tensors from SB3's checkpoint into `model`, built from the
-    run's own config: `set_parameters` reads only the tensor files (torch weights_only), never
-    the pickled part of the archive, so a crafted checkpoint cannot run code."""
-    try:
-        model.set_parameters(str(checkpoint), exact_match=True, device="cpu")
-    except (ValueError, KeyError, RuntimeError, OSError, EOFError) as err:
-        raise ValueError(f"{checkpoint} is unreadable ({err}): start the run again without --resume "
-                         "or in a new --out") from None
-
-
 def train_ppo(config: PPOConfig, out_dir: str | Path, resume: bool = False, progress: bool = True,
               tensorboard: bool = False, stop_after: int | None = None) -> Path:
-    """Train a PPO robot into `out_dir` (model.pt best on validation, checkpoint.zip/.json,
-    metrics.csv, train_config.yaml) and return the model's path.
+    """Train a PPO robot into `out_dir` (model.pt best on validation, checkpoint.pt and its readable
+    checkpoint.json, metrics.csv, train_config.yaml) and return the model's path.
 
     Args:
-        resume: continue from the checkpoint (same config; SB3's optimizer and policy are restored,
-            the envs start new episodes, so a resumed run is close to, not bit-equal with, a whole one).
-        stop_after: stop at the first rollout end past this many steps, as an interruption would.
+        resume: continue from the checkpoint (same config): the run goes on exactly as if it had
+            not stopped; a run killed before its first checkpoint starts again.
+        stop_after: stop after the update of the first rollout past this many steps, as an
+            interruption would.
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    state_path, checkpoint = out / STATE_FILE, out / CHECKPOINT_FILE
-    if resume and state_path.exists():
+    checkpoint = out / CHECKPOINT_FILE
+    for name in (CHECKPOINT_FILE, MODEL_FILE):
+        for stale in out.glob(f".{name}.*.tmp"):  # a save cut short by a kill
+            stale.unlink()
+    if resume and checkpoint.exists():
         saved = yaml.safe_load((out / "train_config.yaml").read_text())["ppo_config"]
         if PPOConfig.model_validate(saved) != config:
             raise ValueError("the checkpoint was written with another PPO config; pass the same options")
-        state = RunState.model_validate_json(state_path.read_text())
-        venv = make_venv(config, state.stage)
-        model = new_model(config, venv)
-        load_checkpoint(model, checkpoint)
-        model.num_timesteps = state.steps
+        model, venv, state = resume_model(config, checkpoint)
         log.info("resumed %s at %d steps", out, state.steps)
-    elif not resume and (state_path.exists() or (out / "metrics.csv").exists()):
+    elif not resume and (checkpoint.exists() or (out / "metrics.csv").exists()):
         raise ValueError(f"{out} already holds a training run: pass --resume to continue it or pick a new --out")
     else:  # a new run, or one killed before its first checkpoint, which starts again
         state = RunState()

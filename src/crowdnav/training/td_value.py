@@ -36,6 +36,7 @@ from crowdnav.sim.scenarios import make_scenario
 from crowdnav.sim.simulator import Components, make_reward, make_termination
 from crowdnav.sim.splits import case_seed, random_train_seed
 from crowdnav.policies.model_files import MODEL_FILE, save_atomic, save_model
+from crowdnav.training.checkpoint import read_checkpoint
 from crowdnav.training.config import TrainConfig
 from crowdnav.training.replay import Batch, ReplayMemory
 from crowdnav.training.run_log import RunLog
@@ -272,15 +273,6 @@ def rl_phase(run: Run, out: Path, run_log: RunLog, progress: bool, stop_after: i
         if stop_after is not None and run.episodes >= stop_after:
             break
     bar.close()
-
-
-def read_checkpoint(path: Path) -> dict[str, Any]:
-    """A checkpoint's state (tensors and plain values only: loading never runs code)."""
-    try:
-        return torch.load(path, map_location="cpu", weights_only=True)
-    except Exception as err:  # torch raises many kinds for a corrupt or foreign file
-        raise ValueError(f"{path} is not a readable crowdnav checkpoint ({type(err).__name__}: {err}); "
-                         "checkpoints written before this version cannot be resumed safely") from None
 
 
 def train(config: TrainConfig, out_dir: str | Path, resume: bool = False, progress: bool = True,
