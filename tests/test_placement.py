@@ -60,11 +60,16 @@ def test_dense_crowds_place_in_every_test_case(humans, circle_radius):
         assert gaps[~own].min() >= 0.3 + 0.3 + config.scenario.spawn_clearance - 1e-9
 
 
-def test_a_crowd_that_cannot_fit_gets_a_clear_error():
-    config = load_preset("crowdnav", {"scenario.num_humans": 60})  # 122 starts and goals on a 4 m circle
+@pytest.mark.parametrize(("humans", "circle_radius"), [(60, 4.0), (1000, 100.0)])
+def test_a_crowd_that_cannot_fit_gets_a_clear_error(humans, circle_radius):
+    # 1000 crossers on a 100 m circle took 53 s to fail before the redraw budget and the kernel.
+    config = load_preset("crowdnav", {"scenario.num_humans": humans, "scenario.circle_radius": circle_radius})
     scenario = make_scenario(config.scenario, config.robot)
     with pytest.raises(PlacementError, match="too crowded for its size .*fewer humans or a larger scenario"):
-        sample_episode(scenario, np.random.default_rng(0))
+        scenario.sample_batch([np.random.default_rng(0)])  # the simulator's path: 0.3 s for 1000 humans
+    if humans <= 60:  # the Python scenario path, slower in huge crowds
+        with pytest.raises(PlacementError, match="too crowded"):
+            sample_episode(scenario, np.random.default_rng(0))
     assert issubclass(PlacementError, ValueError)  # the CLI's usage errors
 
 
@@ -87,9 +92,3 @@ def test_the_batched_kernel_draws_the_episodes_of_the_python_scenario(humans, ra
         np.testing.assert_array_equal(batch.robot_position, start.robot_position)
         assert rngs[k].random() == rng.random()
 
-
-def test_the_batched_kernel_refuses_a_crowd_that_cannot_fit():
-    config = load_preset("crowdnav", {"scenario.num_humans": 60})
-    scenario = make_scenario(config.scenario, config.robot)
-    with pytest.raises(PlacementError, match="too crowded"):
-        scenario.sample_batch([np.random.default_rng(0)])
