@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from crowdnav.sim.groups import group_gaps, hull_signed_distance, reduce_groups
+from crowdnav.sim.groups import group_gaps, hull_signed_distance, reduce_groups, reduced_entry
 
 
 def gaps(robot, members, radius=0.3, robot_radius=0.3, groups=None):
@@ -69,6 +69,26 @@ def test_reduced_state_of_hand_built_groups():
     np.testing.assert_allclose(out[0, 0], [1.0, 0.0, 1.0, 0.5, 1.0 + 0.5])  # centroid, mean velocity, cover
     np.testing.assert_allclose(out[0, 1], [5.0, 5.0, 0.0, -1.0, 0.4])  # the lone walker as itself
     np.testing.assert_array_equal(mask[0], [True, True, False, False])  # the inactive human is gone
+
+
+def test_each_human_maps_to_its_row_of_the_reduced_state():
+    rng = np.random.default_rng(0)
+    for _ in range(50):
+        n = int(rng.integers(1, 9))
+        position, velocity = rng.normal(size=(1, n, 2)), rng.normal(size=(1, n, 2))
+        radius = rng.uniform(0.2, 0.5, (1, n))
+        group = rng.integers(-1, 3, (1, n))
+        active = rng.random((1, n)) < 0.8
+        out, mask = np.zeros((1, n, 5)), np.zeros((1, n), bool)
+        reduce_groups(position, velocity, radius, group, active, out, mask)
+        entry = reduced_entry(group, active)
+        for i in range(n):
+            if not active[0, i]:
+                assert entry[0, i] == -1
+                continue
+            members = active[0] & (group[0] == group[0, i]) if group[0, i] >= 0 else np.eye(n, dtype=bool)[i]
+            np.testing.assert_allclose(out[0, entry[0, i], 0:2], position[0, members].mean(axis=0))
+            assert mask[0, entry[0, i]]
 
 
 def test_group_observation_through_the_env():

@@ -183,3 +183,19 @@ def test_resume_never_unpickles_and_explains_a_bad_checkpoint(tmp_path):
     checkpoint.write_bytes(b"")  # a truncated one
     with pytest.raises(ValueError, match="not a readable crowdnav checkpoint"):
         train_ppo(config, out, resume=True, progress=False)
+
+
+def test_the_group_policy_records_each_groups_attention_on_its_members():
+    from crowdnav.evaluation.evaluate import evaluate, split_seeds
+
+    config = load_preset("group_strict")
+    result = evaluate(config, make_policy("ppo_group", config), split_seeds(config, "test", 3), progress=False)
+    for record in result.records:
+        assert record.attention.shape == (record.steps, len(record.human_group)) and record.value.shape == (record.steps,)
+        for weights in record.attention:
+            per_entry = {}
+            for human, gid in enumerate(record.human_group):
+                key = int(gid) if gid >= 0 else f"lone{human}"
+                per_entry.setdefault(key, set()).add(float(weights[human]))
+            assert all(len(w) == 1 for w in per_entry.values())  # a group's members share its weight
+            np.testing.assert_allclose(sum(w.pop() for w in per_entry.values()), 1.0, rtol=1e-5)

@@ -24,9 +24,11 @@ from tqdm.auto import tqdm
 from crowdnav.envs.observation import ObservationBuilder
 from crowdnav.envs.vector_env import CrowdNavVectorEnv
 from crowdnav.sim.config import SimConfig
+from crowdnav.sim.groups import reduced_entry
 from crowdnav.sim.outcome import TIMEOUT, outcome_kind
 from crowdnav.sim.record import EpisodeRecord
 from crowdnav.sim.simulator import Components
+from crowdnav.sim.state import WorldState
 
 
 class Actor(Protocol):
@@ -37,7 +39,17 @@ class Decision(NamedTuple):
     """What a policy reports of one batched decision."""
 
     value: np.ndarray  # (E,) value of the chosen action (the planner's score; a critic's V(s))
-    attention: np.ndarray | None  # (E, N) weight of each observed human, or None
+    attention: np.ndarray | None  # (E, M) weight of each observed human (or group), or None
+    attention_over: str = "humans"  # or "groups": the rows of the reduced group state
+
+
+def per_human(decision: Decision, state: WorldState) -> np.ndarray | None:
+    """The decision's attention as a weight per human: a group's weight is shown on each member."""
+    if decision.attention is None or decision.attention_over == "humans":
+        return decision.attention
+    entry = reduced_entry(state.human_group, state.human_active)
+    weights = np.take_along_axis(decision.attention, np.maximum(entry, 0), axis=1)
+    return np.where(entry >= 0, weights, 0.0)
 
 
 def decide(policy: Actor, obs: dict[str, np.ndarray], record: bool) -> tuple[np.ndarray, Decision | None]:
@@ -75,7 +87,7 @@ def run_batch(env: CrowdNavVectorEnv, policy: Actor, seeds: Sequence[int], max_s
         action, decision = decide(policy, obs, record_decisions)
         if decision is not None:
             values.append(decision.value)
-            attention.append(decision.attention)
+            attention.append(per_human(decision, s))
         obs, reward, terminated, truncated, _ = env.step(action)
         result = env.last_step
         robot_pos.append(s.robot_position.copy())

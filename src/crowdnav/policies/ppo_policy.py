@@ -57,8 +57,8 @@ class PPORobot:
         return self.decide(obs, report=False)[0]
 
     def decide(self, obs: dict[str, np.ndarray], report: bool = True) -> tuple[np.ndarray, Decision | None]:
-        """`act`, with the critic's value of the state and, for the per-human observation, the
-        attention over the humans."""
+        """`act`, with the critic's value of the state and the attention over the observed humans
+        (or groups, for the reduced group state)."""
         keys = self.policy.observation_space.spaces
         tensors = {k: torch.as_tensor(obs[k], dtype=torch.float32) for k in keys}
         with torch.inference_mode():
@@ -69,7 +69,7 @@ class PPORobot:
             decision = None
             if report:
                 value = self.policy.predict_values(inputs).squeeze(-1).numpy()
-                decision = Decision(value, attention.numpy() if self.observation == "humans" else None)
+                decision = Decision(value, attention.numpy(), self.observation)
         if self.actions is not None:
             return self.actions[action.astype(np.int64)], decision
         return np.clip(action.astype(np.float64), -self.v_pref, self.v_pref), decision

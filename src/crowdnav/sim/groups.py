@@ -154,6 +154,20 @@ def reduce_groups(human_position, human_velocity, human_radius, human_group, hum
                 entry += 1
 
 
+def reduced_entry(human_group: np.ndarray, human_active: np.ndarray) -> np.ndarray:
+    """(B, N) row of `reduce_groups`' output that stands for each human (-1 for padding): its
+    group's entry, or its own as a lone walker."""
+    out = np.full(human_group.shape, -1, dtype=np.int64)
+    for b in range(human_group.shape[0]):
+        active = human_active[b].astype(bool)
+        ids = np.unique(human_group[b][active & (human_group[b] >= 0)])
+        grouped = active & (human_group[b] >= 0)
+        out[b, grouped] = np.searchsorted(ids, human_group[b][grouped])
+        lone = np.flatnonzero(active & (human_group[b] < 0))
+        out[b, lone] = len(ids) + np.arange(len(lone))
+    return out
+
+
 def hull_outline(centres: np.ndarray, radii: np.ndarray, points: int = 72) -> np.ndarray:
     """(points, 2) boundary of the hull of discs (centres (m, 2), radii (m,)), for drawing: in each
     direction u, the support point c_k + r_k u of the disc that reaches farthest."""
