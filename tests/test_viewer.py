@@ -123,7 +123,7 @@ def test_a_run_with_attention_shows_the_weights_and_values(runs, browser):
     rows = page.find_elements("css selector", "#attention tr[data-human]")
     weights = [float(r.find_elements("tag name", "td")[1].text) for r in rows]
     np.testing.assert_allclose(weights, record.attention[3], atol=0.003)  # stored as weight x 255
-    assert page.find_element("id", "decision").text == f"value of the chosen action: {record.value[3]:.3f}"
+    assert page.find_element("id", "decision").text == f"decision value: {record.value[3]:.3f}"
     assert console_errors(page) == []
 
 
