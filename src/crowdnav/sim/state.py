@@ -129,12 +129,18 @@ def load_episodes(state: WorldState, envs: np.ndarray, starts: EpisodeStarts, ro
     state.human_radius[envs, :n] = starts.human_radius
     state.human_v_pref[envs, :n] = starts.human_v_pref
     state.human_group[envs] = -1
-    state.robot_position[envs] = starts.robot_position
-    state.robot_goal[envs] = starts.robot_goal
+    _load_robot(state, envs, starts, robot_visible)
+
+
+def _load_robot(state: WorldState, envs: int | np.ndarray, start: EpisodeStart | EpisodeStarts,
+                robot_visible: bool) -> None:
+    """The robot's start (at rest) and the episode clock, in env(s) `envs`."""
+    state.robot_position[envs] = start.robot_position
+    state.robot_goal[envs] = start.robot_goal
     state.robot_velocity[envs] = 0.0
-    state.robot_radius[envs] = starts.robot_radius
-    state.robot_v_pref[envs] = starts.robot_v_pref
-    state.robot_heading[envs] = starts.robot_heading
+    state.robot_radius[envs] = start.robot_radius
+    state.robot_v_pref[envs] = start.robot_v_pref
+    state.robot_heading[envs] = start.robot_heading
     state.robot_visible[envs] = robot_visible
     state.time[envs] = 0.0
 
@@ -158,18 +164,11 @@ def load_episode(state: WorldState, env: int, start: EpisodeStart, robot_visible
     state.human_v_pref[env, :n] = start.human_v_pref
     state.human_group[env] = -1
     state.human_group[env, :n] = start.human_group
-    state.robot_position[env] = start.robot_position
-    state.robot_goal[env] = start.robot_goal
-    state.robot_velocity[env] = 0.0
-    state.robot_radius[env] = start.robot_radius
-    state.robot_v_pref[env] = start.robot_v_pref
-    state.robot_heading[env] = start.robot_heading
-    state.robot_visible[env] = robot_visible
+    _load_robot(state, env, start, robot_visible)
     state.walls[env] = 0.0
     state.walls[env, :w] = start.walls
     state.wall_active[env] = False
     state.wall_active[env, :w] = True
-    state.time[env] = 0.0
 
 
 def rebuild_obstacles(state: WorldState, envs: list[int] | None = None) -> None:
