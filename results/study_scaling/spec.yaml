@@ -11,6 +11,7 @@ grid:
   - social_force
   - sarl
   - lm_sarl
+  - ppo
   - ppo_group
   crowd:
   - env.scenario.num_humans: 5
