@@ -229,7 +229,6 @@ class RunCallback(BaseCallback):
         self.pending = False
         save_atomic(checkpoint_state(self.model, self.venv, self.state), self.out / CHECKPOINT_FILE)
         write_text_atomic(self.out / STATE_FILE, self.state.model_dump_json())
-        self.clock = time.perf_counter()
 
     def _on_training_end(self) -> None:
         if self.pending:
