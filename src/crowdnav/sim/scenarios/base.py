@@ -13,7 +13,11 @@ from crowdnav.sim.state import EpisodeStart
 
 
 class Scenario(Protocol):
-    """Draws episodes from a seeded generator."""
+    """Draws episodes from a seeded generator.
+
+    A scenario may also offer `sample_batch(rngs) -> EpisodeStarts`, the episodes of
+    `sample_episode(self, rng)` for many generators at once; the simulator then uses it for resets.
+    """
 
     max_humans: int
     max_walls: int
@@ -92,10 +96,14 @@ def rejection_sample(draw: Callable[[], T], accept: Callable[[T], bool], what: s
     raise _crowded(what, budget)
 
 
-def _crowded(what: str, budget: _Budget | None) -> PlacementError:
-    redrawn = f" in any of the scene's redraws ({RESTART_BUDGET} tries)" if budget and budget.restarted else ""
-    return PlacementError(f"could not place {what}{redrawn}: the scene is too crowded for its size "
+def crowded_error(what: str, redrawn: bool) -> PlacementError:
+    after = f" in any of the scene's redraws ({RESTART_BUDGET} tries)" if redrawn else ""
+    return PlacementError(f"could not place {what}{after}: the scene is too crowded for its size "
                           "(use fewer humans or a larger scenario)")
+
+
+def _crowded(what: str, budget: _Budget | None) -> PlacementError:
+    return crowded_error(what, budget is not None and budget.restarted)
 
 
 SINGLE_TRIES = 8  # `rejection_sample_blocks` tries one at a time first (sparse scenes need few),

@@ -6,7 +6,7 @@ import numpy as np
 
 from crowdnav.sim.config import RobotConfig, ScenarioConfig
 from crowdnav.sim.pcg64 import read_state, write_state
-from crowdnav.sim.scenarios.base import (MAX_ATTEMPTS, RESTART_BUDGET, Placement, PlacementError, episode,
+from crowdnav.sim.scenarios.base import (MAX_ATTEMPTS, RESTART_BUDGET, Placement, crowded_error, episode,
                                          human_attributes, rejection_sample_blocks)
 from crowdnav.sim.scenarios.circle_crossing_kernel import sample_circle_crossings
 from crowdnav.sim.state import EpisodeStart, EpisodeStarts
@@ -65,8 +65,7 @@ class CircleCrossing:
                                      c.human_v_pref, c.spawn_clearance, self.robot.radius, MAX_ATTEMPTS,
                                      RESTART_BUDGET, position, radius, v_pref)
         if not ok.all():
-            raise PlacementError(f"could not place a circle crosser in any of the scene's redraws ({RESTART_BUDGET} "
-                                 "tries): the scene is too crowded for its size (use fewer humans or a larger scenario)")
+            raise crowded_error("a circle crosser", redrawn=True)
         for rng, w in zip(rngs, words):
             write_state(rng, w)
         r = c.circle_radius
