@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
-from crowdnav.envs.observation import HUMAN
-from crowdnav.policies.base import robot_fields, velocity_to_action
-from crowdnav.sim.humans.base import preferred_velocity
+from crowdnav.envs.observation import HUMAN, ROBOT
+from crowdnav.policies.base import velocity_to_action
 from crowdnav.sim.humans.orca import ORCAParams
-from crowdnav.sim.humans.orca_kernel import GRID_MIN_AGENTS, orca_velocities
+from crowdnav.sim.humans.orca_kernel import GRID_MIN_AGENTS, kernel_options, orca_kernel
 from crowdnav.sim.obstacles import ObstacleArrays, build_obstacles, no_obstacles
 
 
@@ -31,6 +31,7 @@ class ORCARobot:
         self.kinematics = kinematics
         self._walls_key: bytes | None = None
         self._obstacles: ObstacleArrays | None = None
+        self._buffers: tuple[np.ndarray, ...] | None = None
 
     def _obstacles_for(self, obs: dict[str, np.ndarray]) -> ObstacleArrays:
         num_envs = obs["robot"].shape[0]
@@ -45,26 +46,62 @@ class ORCARobot:
                 self._walls_key, self._obstacles = key, build_obstacles(walls, mask)
         return self._obstacles
 
+    def _agent_buffers(self, num_envs: int, num_agents: int) -> tuple[np.ndarray, ...]:
+        """The kernel's agent arrays for this batch shape, allocated once and refilled each call."""
+        shape = (num_envs, num_agents)
+        if self._buffers is None or self._buffers[0].shape[:2] != shape:
+            self._buffers = (np.empty(shape + (2,)), np.empty(shape + (2,)), np.empty(shape), np.empty(shape),
+                             np.empty(shape + (2,)), np.empty(shape, dtype=np.bool_), np.empty(shape, dtype=np.bool_))
+        return self._buffers
+
     def act(self, obs: dict[str, np.ndarray]) -> np.ndarray:
-        robot = robot_fields(obs)
-        humans, mask = obs["humans"], obs["human_mask"].astype(bool)
-        num_envs = humans.shape[0]
-        inflate = self.params.radius_margin + self.safety_space
-        position = np.concatenate([robot["position"][:, None], humans[..., HUMAN.position]], axis=1)
-        velocity = np.concatenate([robot["velocity"][:, None], humans[..., HUMAN.velocity]], axis=1)
-        radius = np.concatenate([robot["radius"][:, None], humans[..., HUMAN.radius]], axis=1) + inflate
-        max_speed = np.concatenate([robot["v_pref"][:, None], np.ones_like(humans[..., HUMAN.radius])], axis=1)
-        pref = np.zeros_like(position)
-        pref[:, 0] = preferred_velocity(robot["position"], robot["goal"], robot["v_pref"])
-        compute = np.zeros(position.shape[:2], dtype=np.bool_)
-        compute[:, 0] = True
-        observable = np.concatenate([np.zeros((num_envs, 1), dtype=bool), mask], axis=1)
-        out = np.zeros_like(position)
-        o = self._obstacles_for(obs)
-        p = self.params
-        orca_velocities(position, velocity, radius, max_speed, pref, compute, observable,
-                        float(p.neighbor_dist), int(p.max_neighbors), float(p.time_horizon),
-                        float(p.time_horizon_obst), float(self.time_step),
-                        o.point, o.direction, o.next_index, o.prev_index, o.convex, o.count, out,
-                        GRID_MIN_AGENTS)
-        return velocity_to_action(out[:, 0], robot["heading"], self.kinematics)
+        robot, humans = obs["robot"], obs["humans"]
+        # NumPy's hypot for the goal distance, as `preferred_velocity` does: on CPUs with AVX-512,
+        # NumPy's vectorised hypot and the C library's (numba's) differ in the last bit.
+        to_goal = robot[:, ROBOT.goal] - robot[:, ROBOT.position]
+        goal_distance = np.hypot(to_goal[:, 0], to_goal[:, 1])
+        agents = self._agent_buffers(humans.shape[0], humans.shape[1] + 1)
+        _fill_agents(robot, humans, obs["human_mask"], to_goal, goal_distance,
+                     float(self.params.radius_margin + self.safety_space), *agents)
+        out = np.zeros_like(agents[0])
+        o, p = self._obstacles_for(obs), self.params
+        walls, use_grid = kernel_options(o.point, o.count, out.shape[1], GRID_MIN_AGENTS)
+        orca_kernel(*agents, float(p.neighbor_dist), int(p.max_neighbors), float(p.time_horizon),
+                    float(p.time_horizon_obst), float(self.time_step), walls, o.direction, o.next_index,
+                    o.prev_index, o.convex, o.count, out, use_grid)
+        return velocity_to_action(out[:, 0], robot[:, ROBOT.heading], self.kinematics)
+
+
+PX, VX = ROBOT.position.start, ROBOT.velocity.start
+HX, HVX = HUMAN.position.start, HUMAN.velocity.start
+RADIUS, V_PREF, H_RADIUS = ROBOT.radius, ROBOT.v_pref, HUMAN.radius
+
+
+@njit(cache=True)
+def _fill_agents(robot, humans, human_mask, to_goal, goal_distance, inflate,
+                 position, velocity, radius, max_speed, pref, compute, observable):
+    """Write the kernel's agent arrays (E, 1 + N, ...) in one call instead of a dozen small array
+    operations: the robot is agent 0, toward its goal at most at v_pref (`preferred_velocity`);
+    every observed human is a neighbour that is not computed (max speed 1); all radii are
+    inflated by `inflate`."""
+    n_envs, n = humans.shape[0], humans.shape[1]
+    for e in range(n_envs):
+        v_pref, dist = robot[e, V_PREF], goal_distance[e]
+        scale = v_pref / max(dist, 1e-12) if dist > v_pref else 1.0
+        for k in range(2):
+            position[e, 0, k] = robot[e, PX + k]
+            velocity[e, 0, k] = robot[e, VX + k]
+            pref[e, 0, k] = to_goal[e, k] * scale
+        radius[e, 0] = robot[e, RADIUS] + inflate
+        max_speed[e, 0] = v_pref
+        compute[e, 0] = True
+        observable[e, 0] = False
+        for i in range(n):
+            for k in range(2):
+                position[e, i + 1, k] = humans[e, i, HX + k]
+                velocity[e, i + 1, k] = humans[e, i, HVX + k]
+                pref[e, i + 1, k] = 0.0
+            radius[e, i + 1] = humans[e, i, H_RADIUS] + inflate
+            max_speed[e, i + 1] = 1.0
+            compute[e, i + 1] = False
+            observable[e, i + 1] = human_mask[e, i] != 0

@@ -17,6 +17,9 @@ from numba import njit
 
 RVO_EPSILON = 1e-5
 
+# Constants passed to the helpers below are wrapped (np.int64(0), np.bool_(True)): numba would
+# otherwise compile one specialisation per literal value, which costs seconds on a first run.
+
 
 @njit(cache=True, inline="always")
 def _det(ax, ay, bx, by):
@@ -86,7 +89,8 @@ def _linear_program3(lines, n_lines, n_obst_lines, begin_line, radius, rx, ry, p
         if _det(idx, idy, ix - rx, iy - ry) > distance:
             n_proj = n_obst_lines
             for k in range(n_obst_lines):
-                proj[k, :] = lines[k, :]
+                for c in range(4):  # element by element: a slice copy compiles numba's shape-error formatting
+                    proj[k, c] = lines[k, c]
             for j in range(n_obst_lines, i):
                 jx, jy, jdx, jdy = lines[j, 0], lines[j, 1], lines[j, 2], lines[j, 3]
                 determinant = _det(idx, idy, jdx, jdy)
@@ -104,7 +108,7 @@ def _linear_program3(lines, n_lines, n_obst_lines, begin_line, radius, rx, ry, p
                 proj[n_proj, 2] = ddx / norm
                 proj[n_proj, 3] = ddy / norm
                 n_proj += 1
-            fail, nx, ny = _linear_program2(proj, n_proj, radius, -idy, idx, True)
+            fail, nx, ny = _linear_program2(proj, n_proj, radius, -idy, idx, np.bool_(True))
             if fail >= n_proj:
                 rx, ry = nx, ny
             # else: floating point error; RVO2 keeps the current result.
@@ -377,7 +381,7 @@ def _grid_neighbors(position, e, i, px, py, range_sq, max_neighbors, grid, cell_
     cx = int(math.floor((px - x0) / cell))
     cy = int(math.floor((py - y0) / cell))
     reach = max(max(cx, nx - 1 - cx), max(cy, ny - 1 - cy))
-    n_nb = 0
+    n_nb = np.int64(0)
     ring = 0
     while ring <= reach:
         gap = (ring - 1) * cell  # no point of ring `ring` is closer than this
@@ -402,7 +406,6 @@ def _grid_neighbors(position, e, i, px, py, range_sq, max_neighbors, grid, cell_
     return n_nb
 
 
-@njit(cache=True)
 def orca_velocities(position, velocity, radius, max_speed, pref_velocity, compute, observable,
                     neighbor_dist, max_neighbors, time_horizon, time_horizon_obst, time_step,
                     o_point, o_dir, o_next, o_prev, o_convex, o_count, out, grid_min_agents):
@@ -421,8 +424,28 @@ def orca_velocities(position, velocity, radius, max_speed, pref_velocity, comput
         grid_min_agents: from this many agents per env on, neighbours are found through a uniform
             grid (same neighbours, same order as the brute-force scan, up to exact distance ties).
     """
+    walls, use_grid = kernel_options(o_point, o_count, position.shape[1], grid_min_agents)
+    orca_kernel(position, velocity, radius, max_speed, pref_velocity, compute, observable,
+                neighbor_dist, max_neighbors, time_horizon, time_horizon_obst, time_step,
+                walls, o_dir, o_next, o_prev, o_convex, o_count, out, use_grid)
+
+
+def kernel_options(o_point, o_count, n_agents, grid_min_agents):
+    """(o_point or None, True or None) for `orca_kernel`: None prunes the wall and the grid code
+    from the compiled kernel (numba drops `x is None` branches on None arguments), so that a run
+    without walls or large crowds compiles far less."""
+    return (o_point if o_count.any() else None), (True if n_agents >= grid_min_agents else None)
+
+
+@njit(cache=True)
+def orca_kernel(position, velocity, radius, max_speed, pref_velocity, compute, observable,
+                neighbor_dist, max_neighbors, time_horizon, time_horizon_obst, time_step,
+                o_point, o_dir, o_next, o_prev, o_convex, o_count, out, use_grid):
+    """`orca_velocities` for jitted callers, with o_point and use_grid from `kernel_options`."""
     n_envs, n_agents = position.shape[0], position.shape[1]
-    max_obst = o_point.shape[1]
+    max_obst = 0
+    if o_point is not None:
+        max_obst = o_point.shape[1]
     lines = np.empty((max_neighbors + max_obst, 4))
     proj = np.empty((max_neighbors + max_obst, 4))
     nb_dist = np.empty(max_neighbors + 1)
@@ -431,12 +454,11 @@ def orca_velocities(position, velocity, radius, max_speed, pref_velocity, comput
     obst_idx = np.empty(max_obst + 1, dtype=np.int64)
     inv_th = 1.0 / time_horizon
     inv_dt = 1.0 / time_step
-    use_grid = n_agents >= grid_min_agents
-    cell_start = np.zeros(4 * n_agents + 1 if use_grid else 1, dtype=np.int64)
-    cell_items = np.zeros(n_agents if use_grid else 1, dtype=np.int64)
+    cell_start = np.zeros(4 * n_agents + 1, dtype=np.int64)
+    cell_items = np.zeros(n_agents, dtype=np.int64)
     grid = (0.0, 0.0, 1.0, 0, 0)
     for e in range(n_envs):
-        if use_grid:
+        if use_grid is not None:
             grid = _build_grid(position, observable, e, cell_start, cell_items)
         for i in range(n_agents):
             if not compute[e, i]:
@@ -444,16 +466,18 @@ def orca_velocities(position, velocity, radius, max_speed, pref_velocity, comput
             px, py = position[e, i, 0], position[e, i, 1]
             vx, vy = velocity[e, i, 0], velocity[e, i, 1]
             r_i = radius[e, i]
-            n_lines = _obstacle_lines(px, py, vx, vy, r_i, time_horizon_obst, max_speed[e, i], e,
-                                      o_point, o_dir, o_next, o_prev, o_convex, o_count,
-                                      obst_dist, obst_idx, lines)
+            n_lines = np.int64(0)
+            if o_point is not None:
+                n_lines = _obstacle_lines(px, py, vx, vy, r_i, time_horizon_obst, max_speed[e, i], e,
+                                          o_point, o_dir, o_next, o_prev, o_convex, o_count,
+                                          obst_dist, obst_idx, lines)
             n_obst_lines = n_lines
 
             # k nearest observable agents within neighbor_dist, sorted by distance (RVO2 order).
             range_sq = neighbor_dist * neighbor_dist
-            n_nb = 0
+            n_nb = np.int64(0)
             if max_neighbors > 0:
-                if use_grid:
+                if use_grid is not None:
                     n_nb = _grid_neighbors(position, e, i, px, py, range_sq, max_neighbors, grid,
                                            cell_start, cell_items, nb_dist, nb_idx)
                 else:
@@ -506,7 +530,7 @@ def orca_velocities(position, velocity, radius, max_speed, pref_velocity, comput
 
             speed = max_speed[e, i]
             fail, rx, ry = _linear_program2(lines, n_lines, speed, pref_velocity[e, i, 0],
-                                            pref_velocity[e, i, 1], False)
+                                            pref_velocity[e, i, 1], np.bool_(False))
             if fail < n_lines:
                 rx, ry = _linear_program3(lines, n_lines, n_obst_lines, fail, speed, rx, ry, proj)
             out[e, i, 0] = rx
