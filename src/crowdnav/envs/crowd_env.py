@@ -71,7 +71,7 @@ class CrowdNavEnv(gym.Env):
         return unbatch(obs, 0), {"episode_seed": self.episode_seed}
 
     def step(self, action: Any):
-        if self.vector.actions is not None and not self.action_space.contains(np.int64(action)):
+        if self.vector.actions is not None and not 0 <= np.int64(action) < self.action_space.n:  # Discrete.contains
             raise ValueError(f"action {action!r} is not in {self.action_space}")
         obs, reward, terminated, truncated, infos = self.vector.step(np.asarray(action)[None])
         info = {k: v[0].item() if isinstance(v[0], np.generic) else v[0] for k, v in infos.items()}

@@ -1,0 +1,58 @@
+"""Plot the reward sweep (study part b): success, collisions, intrusions and time to goal for each
+training reward, the mean over seeds with a 95% t-interval.
+
+Run: python benchmarks/study/plot_reward.py runs/study_reward [--out FILE.png]
+"""
+
+from __future__ import annotations
+
+import argparse
+import ast
+import csv
+import math
+from pathlib import Path
+
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from crowdnav.sweeps.sweep import mean_interval
+
+METRICS = (("success_rate", "success"), ("collision_rate", "collision"), ("intrusion_rate", "intrusion (any)"),
+           ("time_to_goal", "time to goal (s)"))
+
+
+def reward_label(text: str) -> str:
+    """'{'type': 'progress', 'c_disc': 0.5}' -> 'progress\\nc_disc=0.5'."""
+    reward = ast.literal_eval(text)
+    return "\n".join([reward.pop("type")] + [f"{k}={v}" for k, v in reward.items()])
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("sweep", type=Path)
+    parser.add_argument("--out", type=Path, default=None, help="default: SWEEP/reward.png")
+    args = parser.parse_args()
+    rows = list(csv.DictReader((args.sweep / "results.csv").open()))
+    rewards = list(dict.fromkeys(r["train.reward"] for r in rows))
+    fig = Figure(figsize=(12, 7))
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(2, 2).ravel()
+    for ax, (key, label) in zip(axes, METRICS):
+        points = [mean_interval([float(r[key]) for r in rows if r[key] and r["train.reward"] == reward])
+                  for reward in rewards]
+        means = [0.0 if math.isnan(m) else m for m, _, _ in points]
+        below = [0.0 if math.isnan(lo) else m - lo for m, lo, _ in points]
+        above = [0.0 if math.isnan(hi) else hi - m for m, _, hi in points]
+        ax.bar(range(len(rewards)), means, yerr=[below, above], capsize=3, color="tab:blue", alpha=0.8)
+        ax.set_xticks(range(len(rewards)), [reward_label(r) for r in rewards], fontsize=7)
+        ax.set_ylabel(label)
+        ax.grid(axis="y", alpha=0.3)
+    fig.suptitle("ppo_group in group_strict by training reward (mean over seeds, 95% t-interval)")
+    fig.tight_layout()
+    out = args.out or args.sweep / "reward.png"
+    fig.savefig(out, dpi=100)
+    print(f"wrote {out}")
+
+
+if __name__ == "__main__":
+    main()
