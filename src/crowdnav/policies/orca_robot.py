@@ -8,7 +8,7 @@ from numba import njit
 from crowdnav.envs.observation import HUMAN, ROBOT
 from crowdnav.policies.base import velocity_to_action
 from crowdnav.sim.humans.orca import ORCAParams
-from crowdnav.sim.humans.orca_kernel import GRID_MIN_AGENTS, kernel_options, orca_kernel
+from crowdnav.sim.humans.orca_kernel import GRID_MIN_AGENTS, AgentArrays, kernel_options, orca_kernel
 from crowdnav.sim.obstacles import ObstacleArrays, build_obstacles, no_obstacles
 
 
@@ -31,7 +31,7 @@ class ORCARobot:
         self.kinematics = kinematics
         self._walls_key: bytes | None = None
         self._obstacles: ObstacleArrays | None = None
-        self._buffers: tuple[np.ndarray, ...] | None = None
+        self._agents = AgentArrays()
 
     def _obstacles_for(self, obs: dict[str, np.ndarray]) -> ObstacleArrays:
         num_envs = obs["robot"].shape[0]
@@ -46,21 +46,13 @@ class ORCARobot:
                 self._walls_key, self._obstacles = key, build_obstacles(walls, mask)
         return self._obstacles
 
-    def _agent_buffers(self, num_envs: int, num_agents: int) -> tuple[np.ndarray, ...]:
-        """The kernel's agent arrays for this batch shape, allocated once and refilled each call."""
-        shape = (num_envs, num_agents)
-        if self._buffers is None or self._buffers[0].shape[:2] != shape:
-            self._buffers = (np.empty(shape + (2,)), np.empty(shape + (2,)), np.empty(shape), np.empty(shape),
-                             np.empty(shape + (2,)), np.empty(shape, dtype=np.bool_), np.empty(shape, dtype=np.bool_))
-        return self._buffers
-
     def act(self, obs: dict[str, np.ndarray]) -> np.ndarray:
         robot, humans = obs["robot"], obs["humans"]
         # NumPy's hypot for the goal distance, as `preferred_velocity` does: on CPUs with AVX-512,
         # NumPy's vectorised hypot and the C library's (numba's) differ in the last bit.
         to_goal = robot[:, ROBOT.goal] - robot[:, ROBOT.position]
         goal_distance = np.hypot(to_goal[:, 0], to_goal[:, 1])
-        agents = self._agent_buffers(humans.shape[0], humans.shape[1] + 1)
+        agents = self._agents.get(humans.shape[0], humans.shape[1] + 1)
         _fill_agents(robot, humans, obs["human_mask"], to_goal, goal_distance,
                      float(self.params.radius_margin + self.safety_space), *agents)
         out = np.zeros_like(agents[0])

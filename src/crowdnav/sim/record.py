@@ -65,8 +65,8 @@ OPTIONAL_FIELDS = ("attention", "value")
 
 
 def save_record(record: EpisodeRecord, path: str | Path) -> None:
-    """Write a record as .npz atomically (temporary file, then rename). Uncompressed: trajectories
-    of floats shrink by about 15% compressed, for 1.7x the writing time."""
+    """Write a record as .npz atomically (temporary file, then rename). Uncompressed: float
+    trajectories hardly compress, and compressing slowed the writing of an evaluation's records."""
     path = Path(path)
     tmp = path.with_name(path.name + ".tmp.npz")
     np.savez(tmp, **record.to_arrays())

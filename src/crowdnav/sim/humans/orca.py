@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from crowdnav.sim.humans.orca_kernel import GRID_MIN_AGENTS, kernel_options, orca_kernel
+from crowdnav.sim.humans.orca_kernel import GRID_MIN_AGENTS, AgentArrays, kernel_options, orca_kernel
 from crowdnav.sim.state import WorldState
 
 
@@ -30,15 +30,7 @@ class ORCAHumans:
 
     def __init__(self, params: ORCAParams = ORCAParams()) -> None:
         self.params = params
-        self._buffers: tuple[np.ndarray, ...] | None = None
-
-    def _agent_buffers(self, num_envs: int, num_agents: int) -> tuple[np.ndarray, ...]:
-        """The kernel's agent arrays for this batch shape, allocated once and refilled each call."""
-        shape = (num_envs, num_agents)
-        if self._buffers is None or self._buffers[0].shape[:2] != shape:
-            self._buffers = (np.empty(shape + (2,)), np.empty(shape + (2,)), np.empty(shape), np.empty(shape),
-                             np.empty(shape + (2,)), np.empty(shape, dtype=np.bool_), np.empty(shape, dtype=np.bool_))
-        return self._buffers
+        self._agents = AgentArrays()
 
     def velocities(self, state: WorldState, time_step: float, running: np.ndarray) -> np.ndarray:
         p, s, o = self.params, state, state.obstacles
@@ -46,7 +38,7 @@ class ORCAHumans:
         # NumPy's vectorised hypot and the C library's (numba's) differ in the last bit.
         to_goal = s.human_goal - s.human_position
         goal_distance = np.hypot(to_goal[..., 0], to_goal[..., 1])
-        agents = self._agent_buffers(s.num_envs, s.max_humans + 1)
+        agents = self._agents.get(s.num_envs, s.max_humans + 1)
         _fill_agents(s.human_position, s.human_velocity, s.human_radius, s.human_v_pref, s.human_active,
                      s.robot_position, s.robot_velocity, s.robot_radius, s.robot_v_pref, s.robot_visible,
                      to_goal, goal_distance, running, float(p.radius_margin), *agents)

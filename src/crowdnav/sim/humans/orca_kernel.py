@@ -430,6 +430,21 @@ def orca_velocities(position, velocity, radius, max_speed, pref_velocity, comput
                 walls, o_dir, o_next, o_prev, o_convex, o_count, out, use_grid)
 
 
+class AgentArrays:
+    """The kernel's agent inputs (position, velocity, radius, max speed, preferred velocity,
+    computed, observable) for one batch shape, allocated once and refilled by their owner."""
+
+    def __init__(self) -> None:
+        self._arrays: tuple[np.ndarray, ...] = ()
+
+    def get(self, num_envs: int, num_agents: int) -> tuple[np.ndarray, ...]:
+        shape = (num_envs, num_agents)
+        if not self._arrays or self._arrays[0].shape[:2] != shape:
+            self._arrays = (np.empty(shape + (2,)), np.empty(shape + (2,)), np.empty(shape), np.empty(shape),
+                            np.empty(shape + (2,)), np.empty(shape, dtype=np.bool_), np.empty(shape, dtype=np.bool_))
+        return self._arrays
+
+
 def kernel_options(o_point, o_count, n_agents, grid_min_agents):
     """(o_point or None, True or None) for `orca_kernel`: None prunes the wall and the grid code
     from the compiled kernel (numba drops `x is None` branches on None arguments), so that a run
