@@ -5,7 +5,7 @@ humans) on a circle whose radius grows with the crowd (group_strict's 5 m for 10
 humans keep their spacing along it). Learned
 policies use the shipped models, or untrained networks of the same shape where none ships (the
 weights do not change the cost). `ppo` attends over every human, `ppo_group` over the reduced
-group state. Run: python benchmarks/bench_decision_scaling.py [--sizes 5 10 20 50 100 200]
+group state. Run: python benchmarks/bench_decision_scaling.py [--sizes 5 10 20 50 100 200] [--plot FILE.png]
 """
 
 from __future__ import annotations
@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import statistics
 import time
+from pathlib import Path
 
 import numpy as np
 import torch
@@ -48,6 +49,7 @@ def main() -> None:
     parser.add_argument("--sizes", nargs="+", type=int, default=[5, 10, 20, 50, 100, 200])
     parser.add_argument("--policies", nargs="+", default=list(POLICIES), choices=POLICIES)
     parser.add_argument("--repeats", type=int, default=50)
+    parser.add_argument("--plot", type=Path, default=None, help="also draw the medians against crowd size (PNG)")
     args = parser.parse_args()
     torch.set_num_threads(1)
     print(f"machine: {machine()}, torch {torch.__version__}, 1 thread")
@@ -73,6 +75,33 @@ def main() -> None:
                          f"{max(times) * 1e3:.3f}"])
     print_table(f"one decision (ms), {args.repeats} decisions each", ["policy", "humans", "entities seen", "min",
                                                                      "median", "max"], rows)
+    if args.plot:
+        plot(rows, args.plot)
+
+
+def plot(rows: list[list], out: Path) -> None:
+    """Median decision time against crowd size, one line per policy (log-log)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(7, 4.5))
+    FigureCanvasAgg(fig)
+    ax = fig.subplots()
+    for name in dict.fromkeys(r[0] for r in rows):
+        mine = [r for r in rows if r[0] == name]
+        ax.plot([r[1] for r in mine], [float(r[4]) for r in mine], marker="o", label=name)
+    sizes = sorted({r[1] for r in rows})
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xticks(sizes, [str(n) for n in sizes])
+    ax.minorticks_off()
+    ax.set_xlabel("humans")
+    ax.set_ylabel("one decision (ms, median)")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out, dpi=100)
+    print(f"wrote {out}")
 
 
 if __name__ == "__main__":

@@ -22,9 +22,9 @@ METRICS = (("success_rate", "success"), ("collision_rate", "collision"), ("intru
 
 
 def reward_label(text: str) -> str:
-    """'{'type': 'progress', 'c_disc': 0.5}' -> 'progress\\nc_disc=0.5'."""
+    """'{'type': 'smooth_avoid', 'c_avoid': 0.05}' -> 'smooth_, avoid, c_avoid=0.05' on three lines."""
     reward = ast.literal_eval(text)
-    return "\n".join([reward.pop("type")] + [f"{k}={v}" for k, v in reward.items()])
+    return "\n".join([reward.pop("type").replace("_", "_\n")] + [f"{k}={v}" for k, v in reward.items()])
 
 
 def main() -> None:

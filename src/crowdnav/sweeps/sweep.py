@@ -7,6 +7,7 @@ DIR/summary.md (means and 95% intervals over seeds) and DIR/success_rate.png.
 
 from __future__ import annotations
 
+import json
 import math
 from pathlib import Path
 from typing import Any
@@ -76,9 +77,14 @@ def summarize_seeds(rows: list[dict[str, Any]], params: list[str]) -> dict[tuple
     """Rows grouped by their parameters other than the seed, in first-seen order."""
     groups: dict[tuple, list[dict[str, Any]]] = {}
     for row in rows:
-        key = tuple((k, row.get(k, "")) for k in params if k not in SEED_PARAMS)
+        key = tuple((k, hashable(row.get(k, ""))) for k in params if k not in SEED_PARAMS)
         groups.setdefault(key, []).append(row)
     return groups
+
+
+def hashable(value: Any) -> Any:
+    """A grid value as a group key: mappings and lists (e.g. a whole reward section) as canonical JSON."""
+    return json.dumps(value, sort_keys=True) if isinstance(value, (dict, list)) else value
 
 
 def mean_interval(values: list[float]) -> tuple[float, float, float]:
