@@ -15,7 +15,7 @@ from pathlib import Path
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from crowdnav.sweeps.sweep import mean_interval
+from plot_scaling import seed_intervals
 
 METRICS = (("success_rate", "success"), ("collision_rate", "collision"), ("intrusion_rate", "intrusion (any)"),
            ("time_to_goal", "time to goal (s)"))
@@ -38,12 +38,10 @@ def main() -> None:
     FigureCanvasAgg(fig)
     axes = fig.subplots(2, 2).ravel()
     for ax, (key, label) in zip(axes, METRICS):
-        points = [mean_interval([float(r[key]) for r in rows if r[key] and r["train.reward"] == reward])
-                  for reward in rewards]
-        means = [0.0 if math.isnan(m) else m for m, _, _ in points]
-        below = [0.0 if math.isnan(lo) else m - lo for m, lo, _ in points]
-        above = [0.0 if math.isnan(hi) else hi - m for m, _, hi in points]
-        ax.bar(range(len(rewards)), means, yerr=[below, above], capsize=3, color="tab:blue", alpha=0.8)
+        means, errors = seed_intervals([[float(r[key]) for r in rows if r[key] and r["train.reward"] == reward]
+                                        for reward in rewards])
+        means = [0.0 if math.isnan(m) else m for m in means]  # no bar where no seed reached the goal
+        ax.bar(range(len(rewards)), means, yerr=errors, capsize=3, color="tab:blue", alpha=0.8)
         ax.set_xticks(range(len(rewards)), [reward_label(r) for r in rewards], fontsize=7)
         ax.set_ylabel(label)
         ax.grid(axis="y", alpha=0.3)

@@ -21,6 +21,15 @@ METRICS = (("success_rate", "success"), ("collision_rate", "collision"), ("intru
            ("time_to_goal", "time to goal (s)"))
 
 
+def seed_intervals(values: list[list[float]]) -> tuple[list[float], list[list[float]]]:
+    """Per point, the mean over seeds and its 95% t-interval as matplotlib's yerr (below, above)."""
+    points = [mean_interval(v) for v in values]
+    means = [m for m, _, _ in points]
+    below = [0.0 if math.isnan(lo) else m - lo for m, lo, _ in points]
+    above = [0.0 if math.isnan(hi) else hi - m for m, _, hi in points]
+    return means, [below, above]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("sweep", type=Path)
@@ -34,12 +43,9 @@ def main() -> None:
         mine = [r for r in rows if r["policy"] == policy]
         sizes = sorted({int(r["env.scenario.num_humans"]) for r in mine})
         for ax, (key, label) in zip(axes, METRICS):
-            points = [mean_interval([float(r[key]) for r in mine if r[key] and int(r["env.scenario.num_humans"]) == n])
-                      for n in sizes]
-            means = [m for m, _, _ in points]
-            below = [0.0 if math.isnan(lo) else m - lo for m, lo, _ in points]
-            above = [0.0 if math.isnan(hi) else hi - m for m, _, hi in points]
-            ax.errorbar(sizes, means, yerr=[below, above], marker="o", capsize=3, label=policy)
+            means, errors = seed_intervals([[float(r[key]) for r in mine
+                                             if r[key] and int(r["env.scenario.num_humans"]) == n] for n in sizes])
+            ax.errorbar(sizes, means, yerr=errors, marker="o", capsize=3, label=policy)
             ax.set_xlabel("humans")
             ax.set_ylabel(label)
             ax.grid(alpha=0.3)
