@@ -32,10 +32,15 @@ def write_spec(tmp_path: Path, data: dict = SPEC) -> Path:
 
 
 @pytest.fixture(scope="module")
-def serial_results(tmp_path_factory) -> str:
+def serial_sweep(tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("serial")
-    results = run_sweep(load_spec(write_spec(out)), out / "sweep", workers=1, progress=False)
-    return results.read_text()
+    run_sweep(load_spec(write_spec(out)), out / "sweep", workers=1, progress=False)
+    return out / "sweep"
+
+
+@pytest.fixture(scope="module")
+def serial_results(serial_sweep) -> str:
+    return (serial_sweep / "results.csv").read_text()
 
 
 @pytest.fixture(scope="module")
@@ -132,6 +137,9 @@ def test_an_interrupted_sweep_resumes_without_recomputing_finished_cells(tmp_pat
     ("policy: orca\ngrid: {seed: [0\n", "is not valid YAML"),
     ("policy: orca\ngrid: {humans: [3]}\n", "unknown cell parameter 'humans'"),
     ("policy: orca\ngrid: {env.scenario.num_human: [3]}\n", "scenario.num_human: Extra inputs"),
+    ("policy: orca\ngrid: {model: [runs/orca]}\n", "model applies to learned policies only"),
+    ("policy: sarl\ngrid: {model: [no/such/run]}\n", "no model at /"),
+    ("policy: sarl\ntrain: {preset: smoke}\ngrid: {model: [runs/sarl]}\n", "evaluates what it trains"),
 ])
 def test_bad_specs_are_one_message_before_any_cell_runs(tmp_path, capsys, text, message):
     spec = tmp_path / "spec.yaml"
@@ -163,3 +171,26 @@ def test_a_grid_of_whole_config_sections_is_summarised_per_section(tmp_path):
     rows = (tmp_path / "out" / "summary.md").read_text().splitlines()[2:]
     assert len(rows) == 2 and all("| 2 |" in row for row in rows)
     assert '"progress"' in rows[1] and (tmp_path / "out" / "success_rate.png").is_file()
+
+
+def test_an_evaluation_sweep_of_trained_models_summarises_them_as_seeds(tmp_path, monkeypatch, serial_sweep):
+    """`model` cells evaluate models trained elsewhere (paths relative to where the sweep runs):
+    each gives the metrics its training sweep measured, and the models trained with seeds 0 and 1
+    are one setting's two seeds."""
+    trained = {}
+    for cell in (serial_sweep / "cells").iterdir():
+        params = yaml.safe_load((cell / "params.json").read_text())
+        if params["env.scenario.num_humans"] == 2:
+            trained[params["seed"]] = (cell.relative_to(serial_sweep) / "train", yaml.safe_load(
+                (cell / RESULT_FILE).read_text()))
+    monkeypatch.chdir(serial_sweep)
+    spec = {**SPEC, "train": None, "grid": {"env.scenario.num_humans": [2], "trained": [
+        {"seed": seed, "model": str(path)} for seed, (path, _) in sorted(trained.items())]}}
+    spec.pop("train")
+    run_sweep(load_spec(write_spec(tmp_path, spec)), tmp_path / "out", progress=False)
+    for cell in (tmp_path / "out" / "cells").iterdir():
+        row = yaml.safe_load((cell / RESULT_FILE).read_text())
+        expected = trained[row["seed"]][1]
+        assert {k: v for k, v in row.items() if k != "model"} == expected
+    rows = (tmp_path / "out" / "summary.md").read_text().splitlines()[2:]
+    assert len(rows) == 1 and "| 2 |" in rows[0]

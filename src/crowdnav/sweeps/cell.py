@@ -31,12 +31,25 @@ def settings(spec: SweepSpec, params: dict[str, Any]) -> tuple[str, dict[str, An
     return policy, train, env, evaluation
 
 
-def check_cell(spec: SweepSpec, params: dict[str, Any]) -> None:
-    """Validate a cell's configs without running anything (raises ValueError naming the field)."""
-    from crowdnav.policies import PPO_NAMES
+def model_path(params: dict[str, Any], base: str) -> Path | None:
+    """The cell's `model` parameter as a path; a relative one is read from `base` (where the
+    sweep was started), wherever the cell runs."""
+    return Path(base) / params["model"] if "model" in params else None
+
+
+def check_cell(spec: SweepSpec, params: dict[str, Any], base: str) -> None:
+    """Validate a cell's configs and model without running anything (raises ValueError naming the field)."""
+    from crowdnav.policies import PPO_NAMES, SCRIPTED_POLICIES
 
     policy, train, env, evaluation = settings(spec, params)
-    load_preset(spec.evaluate.preset, evaluation)
+    config = load_preset(spec.evaluate.preset, evaluation)
+    model = model_path(params, base)
+    if model is not None:
+        if spec.train is not None:
+            raise ValueError("model names a trained model to evaluate; a sweep with a train step evaluates what it trains")
+        if policy in SCRIPTED_POLICIES:
+            raise ValueError(f"model applies to learned policies only; {policy} is scripted")
+        make_policy(policy, config, model=model)  # a missing model or another policy's fails here
     if spec.train is not None:
         if policy in PPO_NAMES:
             from crowdnav.training.ppo import load_ppo_config
@@ -52,8 +65,9 @@ def _env_overrides(train: dict[str, Any], env: dict[str, Any]) -> dict[str, Any]
     return {"env_overrides": {**train.get("env_overrides", {}), **env}} if env else {}
 
 
-def run_cell(spec_json: str, params: dict[str, Any], cell_dir: str) -> dict[str, Any]:
-    """Run one cell into `cell_dir` and return its results row (parameters and metrics).
+def run_cell(spec_json: str, params: dict[str, Any], cell_dir: str, base: str) -> dict[str, Any]:
+    """Run one cell into `cell_dir` and return its results row (parameters and metrics); `base` is
+    the directory relative paths in `params` are read from.
 
     An unfinished earlier attempt is discarded and the cell redone from scratch, so that a cell's
     results never depend on where or how often it ran.
@@ -71,7 +85,7 @@ def run_cell(spec_json: str, params: dict[str, Any], cell_dir: str) -> dict[str,
     (out / RUNNING_FILE).write_text(str(os.getpid()))
     (out / "params.json").write_text(json.dumps(params, indent=2, default=str))
     policy, train, env, evaluation = settings(spec, params)
-    model = None
+    model = model_path(params, base)
     if spec.train is not None:
         model = train_policy(policy, spec.train.preset, {**train, **_env_overrides(train, env)}, out / "train",
                              progress=False)

@@ -1,6 +1,6 @@
 """Where cells run: in this process, on local worker processes, or as Ray tasks on a cluster.
 
-Each executor takes jobs (spec JSON, cell parameters, cell directory) and calls `on_done(index,
+Each executor takes jobs (spec JSON, cell parameters, cell directory, base directory) and calls `on_done(index,
 row)` as cells finish; a worker that dies has its cell run again (up to `retries` more times).
 """
 
@@ -15,7 +15,7 @@ from typing import Any, Callable
 from crowdnav.sweeps.cell import run_cell
 
 log = logging.getLogger(__name__)
-Job = tuple[str, dict[str, Any], str]
+Job = tuple[str, dict[str, Any], str, str]
 OnDone = Callable[[int, dict[str, Any]], None]
 
 

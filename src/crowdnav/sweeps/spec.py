@@ -8,8 +8,12 @@
 
 Cell parameters: `policy`; `seed` (the training seed); `train.KEY` (a training-config field);
 `env.KEY` (a setting field, for training and evaluation alike); `eval.KEY` (a setting field for the
-evaluation only). A grid entry whose values are mappings varies several parameters together:
-`grid: {crowd: [{env.scenario.num_humans: 5, env.scenario.circle_radius: 4}, ...]}`.
+evaluation only); `model` (evaluate-only sweeps: the learned policy's model file or training
+directory, relative to the directory the sweep runs in). A grid entry whose values are mappings
+varies several parameters together:
+`grid: {crowd: [{env.scenario.num_humans: 5, env.scenario.circle_radius: 4}, ...]}`, or
+`grid: {trained: [{seed: 0, model: runs/a}, {seed: 1, model: runs/b}]}` (models trained with
+those seeds, summarised as seeds of one setting).
 """
 
 from __future__ import annotations
@@ -85,8 +89,8 @@ class SweepSpec(_Strict):
 
 
 def check_param(key: str) -> None:
-    if key not in ("policy", "seed") and not key.startswith(PARAM_PREFIXES):
-        raise SweepSpecError(f"unknown cell parameter {key!r}: use policy, seed, train.KEY, env.KEY or eval.KEY")
+    if key not in ("policy", "seed", "model") and not key.startswith(PARAM_PREFIXES):
+        raise SweepSpecError(f"unknown cell parameter {key!r}: use policy, seed, model, train.KEY, env.KEY or eval.KEY")
 
 
 def cell_id(params: dict[str, Any]) -> str:

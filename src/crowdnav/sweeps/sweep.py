@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 from pathlib import Path
 from typing import Any
 
@@ -36,7 +37,7 @@ def run_sweep(spec: SweepSpec, out: str | Path, workers: int = 1, ray_address: s
     cells = spec.expand()
     for params in cells:  # every cell's configs are checked before any cell runs
         try:
-            check_cell(spec, params)
+            check_cell(spec, params, os.getcwd())
         except ValueError as err:
             raise SweepSpecError(f"cell {params}: {err}") from None
     out.mkdir(parents=True, exist_ok=True)
@@ -48,7 +49,7 @@ def run_sweep(spec: SweepSpec, out: str | Path, workers: int = 1, ray_address: s
     dirs = [out / "cells" / cell_id(params) for params in cells]
     rows: list[dict[str, Any] | None] = [finished_row(d) for d in dirs]
     todo = [i for i, row in enumerate(rows) if row is None]
-    jobs = [(spec.model_dump_json(), cells[i], str(dirs[i])) for i in todo]
+    jobs = [(spec.model_dump_json(), cells[i], str(dirs[i].resolve()), os.getcwd()) for i in todo]
     with tqdm(total=len(cells), initial=len(cells) - len(todo), desc="cells", unit="cell", disable=not progress) as bar:
         def on_done(index: int, row: dict[str, Any]) -> None:
             rows[todo[index]] = row
@@ -74,10 +75,13 @@ def run_sweep(spec: SweepSpec, out: str | Path, workers: int = 1, ray_address: s
 
 
 def summarize_seeds(rows: list[dict[str, Any]], params: list[str]) -> dict[tuple, list[dict[str, Any]]]:
-    """Rows grouped by their parameters other than the seed, in first-seen order."""
+    """Rows grouped by their parameters other than the seed (and the model, in a row that names
+    the seed it was trained with), in first-seen order."""
     groups: dict[tuple, list[dict[str, Any]]] = {}
     for row in rows:
-        key = tuple((k, hashable(row.get(k, ""))) for k in params if k not in SEED_PARAMS)
+        seeded = any(row.get(k, "") != "" for k in SEED_PARAMS)
+        key = tuple((k, "" if seeded and k == "model" else hashable(row.get(k, ""))) for k in params
+                    if k not in SEED_PARAMS)
         groups.setdefault(key, []).append(row)
     return groups
 
