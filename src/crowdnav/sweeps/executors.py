@@ -1,7 +1,8 @@
 """Where cells run: in this process, on local worker processes, or as Ray tasks on a cluster.
 
-Each executor takes jobs (spec JSON, cell parameters, cell directory, base directory) and calls `on_done(index,
-row)` as cells finish; a worker that dies has its cell run again (up to `retries` more times).
+Each executor takes jobs (spec JSON, cell parameters, cell directory, base directory) and calls
+`on_done(index, row)` as cells finish; a worker that dies has its cell run again (up to `retries`
+more times).
 """
 
 from __future__ import annotations
