@@ -192,5 +192,5 @@ def test_an_evaluation_sweep_of_trained_models_summarises_them_as_seeds(tmp_path
         row = yaml.safe_load((cell / RESULT_FILE).read_text())
         expected = trained[row["seed"]][1]
         assert {k: v for k, v in row.items() if k != "model"} == expected
-    rows = (tmp_path / "out" / "summary.md").read_text().splitlines()[2:]
-    assert len(rows) == 1 and "| 2 |" in rows[0]
+    header, _, *rows = (tmp_path / "out" / "summary.md").read_text().splitlines()
+    assert len(rows) == 1 and "| 2 |" in rows[0] and "model" not in header

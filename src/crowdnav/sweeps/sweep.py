@@ -105,11 +105,12 @@ def mean_interval(values: list[float]) -> tuple[float, float, float]:
 
 
 def summary_markdown(groups: dict[tuple, list[dict[str, Any]]], params: list[str]) -> str:
-    shown = [k for k in params if k not in SEED_PARAMS]
-    lines = ["| " + " | ".join(shown + ["seeds"] + [m.replace("_", " ") for m in SUMMARY_METRICS]) + " |",
-             "|" + "---|" * (len(shown) + 1 + len(SUMMARY_METRICS))]
+    keys = [k for k in params if k not in SEED_PARAMS]
+    shown = [i for i, k in enumerate(keys) if any(key[i][1] != "" for key in groups)]  # e.g. not a seeds' model
+    lines = ["| " + " | ".join([keys[i] for i in shown] + ["seeds"] + [m.replace("_", " ") for m in SUMMARY_METRICS])
+             + " |", "|" + "---|" * (len(shown) + 1 + len(SUMMARY_METRICS))]
     for key, rows in groups.items():
-        cells = [str(v) for _, v in key] + [str(len(rows))]
+        cells = [str(key[i][1]) for i in shown] + [str(len(rows))]
         for metric in SUMMARY_METRICS:
             mean, low, high = mean_interval([r.get(metric) for r in rows])
             cells.append("" if math.isnan(mean) else f"{mean:.3f}" if len(rows) < 2 else f"{mean:.3f} [{low:.3f}, {high:.3f}]")
