@@ -6,13 +6,37 @@ evaluate:
   episodes: 100
   set: {}
 grid:
-  policy:
-  - orca
-  - social_force
-  - sarl
-  - lm_sarl
-  - ppo
-  - ppo_group
+  agent:
+  - policy: orca
+  - policy: social_force
+  - policy: sarl
+    seed: 0
+    model: runs/sarl_fresh_seed0
+  - policy: sarl
+    seed: 1
+    model: runs/sarl_fresh_seed1
+  - policy: sarl
+    seed: 2
+    model: runs/sarl_fresh_seed2
+  - policy: lm_sarl
+  - policy: ppo
+    seed: 0
+    model: runs/study_state/cells/policy=ppo_seed=0_num_humans=10_num_groups=3-f097e287/train
+  - policy: ppo
+    seed: 1
+    model: runs/study_state/cells/policy=ppo_seed=1_num_humans=10_num_groups=3-c6a2e7b3/train
+  - policy: ppo
+    seed: 2
+    model: runs/study_state/cells/policy=ppo_seed=2_num_humans=10_num_groups=3-d614d82b/train
+  - policy: ppo_group
+    seed: 0
+    model: runs/study_state/cells/policy=ppo_group_seed=0_num_humans=10_num_groups=3-55daa448/train
+  - policy: ppo_group
+    seed: 1
+    model: runs/study_state/cells/policy=ppo_group_seed=1_num_humans=10_num_groups=3-fffb00e5/train
+  - policy: ppo_group
+    seed: 2
+    model: runs/study_state/cells/policy=ppo_group_seed=2_num_humans=10_num_groups=3-89bb24e7/train
   crowd:
   - env.scenario.num_humans: 5
     env.scenario.num_groups: 1
