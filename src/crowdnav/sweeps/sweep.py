@@ -67,7 +67,7 @@ def run_sweep(spec: SweepSpec, out: str | Path, workers: int = 1, ray_address: s
                                             **{k: v for k, v in row.items() if k not in params}} for row in finished])
     groups = summarize_seeds(finished, params)
     write_text_atomic(out / "summary.md", summary_markdown(groups, params))
-    labels = [", ".join(f"{k}={v}" for k, v in key) or "all" for key in groups]
+    labels = ["\n".join(f"{k.split('.')[-1]}={v}" for k, v in key if v != "") or "all" for key in groups]
     stats = [mean_interval([r["success_rate"] for r in g if r.get("success_rate") is not None]) for g in groups.values()]
     bar_chart(labels, [s[0] for s in stats], [s[1] for s in stats], [s[2] for s in stats],
               "success rate (mean, 95% CI over seeds)", out / "success_rate.png")

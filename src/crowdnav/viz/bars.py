@@ -11,16 +11,19 @@ from matplotlib.figure import Figure
 
 def bar_chart(labels: list[str], values: list[float], lows: list[float], highs: list[float], ylabel: str,
               path: str | Path) -> Path:
-    """Save a PNG of one bar per label with [low, high] whiskers (NaN values drawn as empty)."""
+    """Save a PNG of one bar per label with [low, high] whiskers (NaN values drawn as empty);
+    a label may span several lines (one parameter each), which the figure grows to fit."""
     path = Path(path)
-    fig = Figure(figsize=(max(4.0, 0.9 * len(labels) + 2), 4))
+    lines = max((label.count("\n") + 1 for label in labels), default=1)
+    fig = Figure(figsize=(max(4.0, 0.9 * len(labels) + 2), 4 + 0.15 * lines))
     FigureCanvasAgg(fig)
     ax = fig.subplots()
     heights = [0.0 if math.isnan(v) else v for v in values]
     below = [0.0 if math.isnan(v) else max(0.0, v - lo) for v, lo in zip(values, lows)]  # intervals round past 0
     above = [0.0 if math.isnan(v) else max(0.0, hi - v) for v, hi in zip(values, highs)]
     ax.bar(range(len(labels)), heights, yerr=[below, above], capsize=4, color="tab:blue", alpha=0.8)
-    ax.set_xticks(range(len(labels)), labels, rotation=30, ha="right", fontsize=8)
+    ax.set_xticks(range(len(labels)), labels, rotation=30 if lines == 1 else 0, ha="right" if lines == 1 else "center",
+                  fontsize=8 if lines == 1 else 6)
     ax.set_ylabel(ylabel)
     ax.grid(axis="y", alpha=0.3)
     fig.tight_layout()
