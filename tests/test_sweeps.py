@@ -3,6 +3,7 @@ killed mid-cell; an interrupted sweep resumed; bad specs refused before any cell
 
 from __future__ import annotations
 
+import json
 import os
 import secrets
 import shutil
@@ -179,17 +180,16 @@ def test_an_evaluation_sweep_of_trained_models_summarises_them_as_seeds(tmp_path
     are one setting's two seeds."""
     trained = {}
     for cell in (serial_sweep / "cells").iterdir():
-        params = yaml.safe_load((cell / "params.json").read_text())
+        params = json.loads((cell / "params.json").read_text())
         if params["env.scenario.num_humans"] == 2:
-            trained[params["seed"]] = (cell.relative_to(serial_sweep) / "train", yaml.safe_load(
-                (cell / RESULT_FILE).read_text()))
+            trained[params["seed"]] = (cell.relative_to(serial_sweep) / "train",
+                                       json.loads((cell / RESULT_FILE).read_text()))
     monkeypatch.chdir(serial_sweep)
-    spec = {**SPEC, "train": None, "grid": {"env.scenario.num_humans": [2], "trained": [
-        {"seed": seed, "model": str(path)} for seed, (path, _) in sorted(trained.items())]}}
-    spec.pop("train")
+    spec = {"policy": SPEC["policy"], "evaluate": SPEC["evaluate"], "grid": {"env.scenario.num_humans": [2], "trained": [
+        {"seed": seed, "model": str(path)} for seed, (path, _) in sorted(trained.items())]}}  # evaluation only
     run_sweep(load_spec(write_spec(tmp_path, spec)), tmp_path / "out", progress=False)
     for cell in (tmp_path / "out" / "cells").iterdir():
-        row = yaml.safe_load((cell / RESULT_FILE).read_text())
+        row = json.loads((cell / RESULT_FILE).read_text())
         expected = trained[row["seed"]][1]
         assert {k: v for k, v in row.items() if k != "model"} == expected
     header, _, *rows = (tmp_path / "out" / "summary.md").read_text().splitlines()

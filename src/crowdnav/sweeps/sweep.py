@@ -35,9 +35,10 @@ def run_sweep(spec: SweepSpec, out: str | Path, workers: int = 1, ray_address: s
     at `ray_address`) and write the aggregates; returns DIR/results.csv."""
     out = Path(out)
     cells = spec.expand()
+    base = os.getcwd()  # where the cells' relative model paths are read from, wherever they run
     for params in cells:  # every cell's configs are checked before any cell runs
         try:
-            check_cell(spec, params, os.getcwd())
+            check_cell(spec, params, base)
         except ValueError as err:
             raise SweepSpecError(f"cell {params}: {err}") from None
     out.mkdir(parents=True, exist_ok=True)
@@ -49,7 +50,7 @@ def run_sweep(spec: SweepSpec, out: str | Path, workers: int = 1, ray_address: s
     dirs = [out / "cells" / cell_id(params) for params in cells]
     rows: list[dict[str, Any] | None] = [finished_row(d) for d in dirs]
     todo = [i for i, row in enumerate(rows) if row is None]
-    jobs = [(spec.model_dump_json(), cells[i], str(dirs[i].resolve()), os.getcwd()) for i in todo]
+    jobs = [(spec.model_dump_json(), cells[i], str(dirs[i].resolve()), base) for i in todo]
     with tqdm(total=len(cells), initial=len(cells) - len(todo), desc="cells", unit="cell", disable=not progress) as bar:
         def on_done(index: int, row: dict[str, Any]) -> None:
             rows[todo[index]] = row
