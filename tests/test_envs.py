@@ -204,3 +204,21 @@ def test_an_env_without_humans_works(tmp_path):
     assert obs["humans"].shape == (0, 5)
     _, reward, *_ = env.step(0)
     assert reward == 0.0
+
+
+def test_padding_slots_are_zero_in_a_fresh_observation_the_state_never_sees():
+    vec = CrowdNavVectorEnv(num_envs=2, overrides={"scenario.num_humans": 3}, max_humans=5)
+    vec.reset(seed=0)
+    state = vec.state
+    state.human_position[:, 3:] = 9.0  # whatever the padding slots hold, the observation shows zeros
+    state.human_group[:, 3:] = 4
+    obs = vec.observe()
+    np.testing.assert_array_equal(obs["human_mask"], [[1, 1, 1, 0, 0]] * 2)
+    np.testing.assert_array_equal(obs["humans"][:, 3:], 0.0)
+    np.testing.assert_array_equal(obs["human_group"][:, 3:], -1)
+    np.testing.assert_array_equal(obs["humans"][:, :3, :2], state.human_position[:, :3])
+    before = state.human_group.copy()
+    obs["human_group"][:] = 7
+    obs["humans"][:] = 7.0
+    np.testing.assert_array_equal(state.human_group, before)
+    assert (state.human_position != 7.0).all()

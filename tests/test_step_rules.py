@@ -8,19 +8,22 @@ import numpy as np
 import pytest
 
 from crowdnav.envs.actions import holonomic_lattice, lattice_speeds
-from crowdnav.sim.collision import step_gaps
 from crowdnav.sim.kinematics import KINEMATICS, Holonomic, Unicycle
 from crowdnav.sim.outcome import COLLISION, RUNNING, SUCCESS, TIMEOUT
 from crowdnav.sim.rewards import CrowdNavReward
 from crowdnav.sim.step_context import step_context
 
 
+def context(robot_pos, robot_vel, human_pos, human_vel, dt=0.25, r=0.3, active=True, goal=(0, 5)):
+    return step_context(dt, np.array([robot_pos], float), np.array([robot_vel], float), np.array([r]),
+                        np.array([goal], float), np.array([[human_pos]], float), np.array([[human_vel]], float),
+                        np.array([[r]]), np.array([[active]]), np.array([[-1]]), np.array([dt]), None)
+
+
 def gaps(robot_pos, robot_vel, human_pos, human_vel, dt=0.25, r=0.3):
-    out = np.zeros((1, 1))
-    step_gaps(np.array([robot_pos], float), np.array([robot_vel], float), np.array([r]),
-              np.array([[human_pos]], float), np.array([[human_vel]], float), np.array([[r]]),
-              np.ones((1, 1), bool), dt, out)
-    return out[0, 0]
+    ctx = context(robot_pos, robot_vel, human_pos, human_vel, dt, r)
+    assert ctx.min_gap[0] == ctx.human_gap[0, 0]
+    return ctx.human_gap[0, 0]
 
 
 def test_gap_is_the_closest_approach_of_the_relative_motion_minus_radii():
@@ -38,10 +41,15 @@ def test_crossing_paths_collide_even_if_end_points_are_far():
 
 
 def test_inactive_humans_never_collide():
-    out = np.zeros((1, 1))
-    step_gaps(np.zeros((1, 2)), np.zeros((1, 2)), np.array([0.3]), np.zeros((1, 1, 2)), np.zeros((1, 1, 2)),
-              np.array([[0.3]]), np.zeros((1, 1), bool), 0.25, out)
-    assert out[0, 0] == np.inf
+    ctx = context((0, 0), (0, 0), (0, 0), (0, 0), active=False)
+    assert ctx.human_gap[0, 0] == np.inf and ctx.min_gap[0] == np.inf
+
+
+def test_the_step_ends_where_the_velocity_takes_the_robot_and_measures_goal_distances_there():
+    ctx = context((1, 2), (0.8, -0.4), (9, 9), (0, 0), dt=0.5, goal=(4, 6))
+    np.testing.assert_array_equal(ctx.robot_next_position[0], [1.4, 1.8])
+    assert ctx.goal_distance[0] == math.hypot(3, 4)
+    assert ctx.next_goal_distance[0] == math.hypot(4 - 1.4, 6 - 1.8)
 
 
 def test_holonomic_caps_speed_and_keeps_heading_when_stopped():

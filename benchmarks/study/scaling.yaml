@@ -8,9 +8,11 @@
 #   for K = 0, 1, 2 (5 humans, no groups, as CrowdNav trains);
 # - ppo and ppo_group: the 10-human cells (3 groups, group_strict) of the state study,
 #   `crowdnav sweep benchmarks/study/state.yaml --out runs/study_state`;
-# - lm_sarl: the shipped model only (one seed: its paper preset takes about 2 hours a seed on one core here).
+# - lm_sarl: seed 0 is the shipped model (`crowdnav train --policy lm_sarl --preset paper`), seeds 1
+#   and 2 `crowdnav train --policy lm_sarl --preset paper --set seed=K --out runs/lm_sarl_paper_seedK`
+#   (5 humans, no groups; about 2 hours a seed on one core here).
 # ORCA and social force are deterministic: one run each.
-# Run: crowdnav sweep benchmarks/study/scaling.yaml --out runs/study_scaling_seeds --workers 2
+# Run: crowdnav sweep benchmarks/study/scaling.yaml --out runs/study_scaling_lm_seeds --workers 2
 policy: orca
 evaluate: {preset: group_strict, episodes: 100}
 grid:
@@ -20,7 +22,9 @@ grid:
     - {policy: sarl, seed: 0, model: runs/sarl_fresh_seed0}
     - {policy: sarl, seed: 1, model: runs/sarl_fresh_seed1}
     - {policy: sarl, seed: 2, model: runs/sarl_fresh_seed2}
-    - {policy: lm_sarl}
+    - {policy: lm_sarl, seed: 0, model: src/crowdnav/policies/pretrained/lm_sarl.pt}
+    - {policy: lm_sarl, seed: 1, model: runs/lm_sarl_paper_seed1}
+    - {policy: lm_sarl, seed: 2, model: runs/lm_sarl_paper_seed2}
     - {policy: ppo, seed: 0, model: runs/study_state/cells/policy=ppo_seed=0_num_humans=10_num_groups=3-f097e287/train}
     - {policy: ppo, seed: 1, model: runs/study_state/cells/policy=ppo_seed=1_num_humans=10_num_groups=3-c6a2e7b3/train}
     - {policy: ppo, seed: 2, model: runs/study_state/cells/policy=ppo_seed=2_num_humans=10_num_groups=3-d614d82b/train}

@@ -74,7 +74,7 @@ class CrowdNavEnv(gym.Env):
         if self.vector.actions is not None and not 0 <= np.int64(action) < self.action_space.n:  # Discrete.contains
             raise ValueError(f"action {action!r} is not in {self.action_space}")
         obs, reward, terminated, truncated, infos = self.vector.step(np.asarray(action)[None])
-        info = {k: v[0].item() if isinstance(v[0], np.generic) else v[0] for k, v in infos.items()}
+        info = {k: v.tolist()[0] for k, v in infos.items()}  # Python scalars
         info["time"] = float(self.sim.state.time[0])
         return unbatch(obs, 0), float(reward[0]), bool(terminated[0]), bool(truncated[0]), info
 

@@ -67,12 +67,12 @@ def layout(robot_position: np.ndarray, robot_velocity: np.ndarray, robot_radius:
     robot = np.concatenate([robot_position, robot_velocity, robot_radius[:, None], robot_goal,
                             robot_v_pref[:, None], robot_heading[:, None]], axis=1)
     humans = np.concatenate([human_position, human_velocity, human_radius[..., None]], axis=2)
-    return {
-        "robot": robot,
-        "humans": np.where(human_mask[..., None], humans, 0.0),
-        "human_mask": human_mask.astype(np.int8),
-        "human_group": np.where(human_mask, human_group, -1).astype(np.int64),
-    }
+    group = human_group.astype(np.int64)  # a copy
+    if not human_mask.all():  # most crowds have no padding: skip the masking passes
+        padding = ~human_mask
+        humans[padding] = 0.0
+        group[padding] = -1
+    return {"robot": robot, "humans": humans, "human_mask": human_mask.astype(np.int8), "human_group": group}
 
 
 def mask_space(n: int) -> spaces.Box:

@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit
 
 from crowdnav.envs.observation import HUMAN, ROBOT
 from crowdnav.policies.base import velocity_to_action
 from crowdnav.sim.humans.orca import ORCAParams
-from crowdnav.sim.humans.orca_kernel import GRID_MIN_AGENTS, AgentArrays, kernel_options, orca_kernel
+from crowdnav.sim.humans.orca_kernel import AgentArrays, solve
 from crowdnav.sim.obstacles import ObstacleArrays, build_obstacles, no_obstacles
 
 
@@ -48,42 +50,35 @@ class ORCARobot:
 
     def act(self, obs: dict[str, np.ndarray]) -> np.ndarray:
         robot, humans = obs["robot"], obs["humans"]
-        # NumPy's hypot for the goal distance, as `preferred_velocity` does: on CPUs with AVX-512,
-        # NumPy's vectorised hypot and the C library's (numba's) differ in the last bit.
-        to_goal = robot[:, ROBOT.goal] - robot[:, ROBOT.position]
-        goal_distance = np.hypot(to_goal[:, 0], to_goal[:, 1])
         agents = self._agents.get(humans.shape[0], humans.shape[1] + 1)
-        _fill_agents(robot, humans, obs["human_mask"], to_goal, goal_distance,
-                     float(self.params.radius_margin + self.safety_space), *agents)
-        out = np.zeros_like(agents[0])
-        o, p = self._obstacles_for(obs), self.params
-        walls, use_grid = kernel_options(o.point, o.count, out.shape[1], GRID_MIN_AGENTS)
-        orca_kernel(*agents, float(p.neighbor_dist), int(p.max_neighbors), float(p.time_horizon),
-                    float(p.time_horizon_obst), float(self.time_step), walls, o.direction, o.next_index,
-                    o.prev_index, o.convex, o.count, out, use_grid)
+        _fill_agents(robot, humans, obs["human_mask"], float(self.params.radius_margin + self.safety_space), *agents)
+        p = self.params
+        out = solve(agents, self._obstacles_for(obs), p.neighbor_dist, p.max_neighbors, p.time_horizon,
+                    p.time_horizon_obst, self.time_step)
         return velocity_to_action(out[:, 0], robot[:, ROBOT.heading], self.kinematics)
 
 
-PX, VX = ROBOT.position.start, ROBOT.velocity.start
+PX, VX, GX = ROBOT.position.start, ROBOT.velocity.start, ROBOT.goal.start
 HX, HVX = HUMAN.position.start, HUMAN.velocity.start
 RADIUS, V_PREF, H_RADIUS = ROBOT.radius, ROBOT.v_pref, HUMAN.radius
 
 
 @njit(cache=True)
-def _fill_agents(robot, humans, human_mask, to_goal, goal_distance, inflate,
-                 position, velocity, radius, max_speed, pref, compute, observable):
+def _fill_agents(robot, humans, human_mask, inflate, position, velocity, radius, max_speed, pref, compute,
+                 observable):
     """Write the kernel's agent arrays (E, 1 + N, ...) in one call instead of a dozen small array
     operations: the robot is agent 0, toward its goal at most at v_pref (`preferred_velocity`);
     every observed human is a neighbour that is not computed (max speed 1); all radii are
     inflated by `inflate`."""
     n_envs, n = humans.shape[0], humans.shape[1]
     for e in range(n_envs):
-        v_pref, dist = robot[e, V_PREF], goal_distance[e]
+        gx, gy = robot[e, GX] - robot[e, PX], robot[e, GX + 1] - robot[e, PX + 1]
+        v_pref, dist = robot[e, V_PREF], math.hypot(gx, gy)
         scale = v_pref / max(dist, 1e-12) if dist > v_pref else 1.0
+        pref[e, 0, 0], pref[e, 0, 1] = gx * scale, gy * scale
         for k in range(2):
             position[e, 0, k] = robot[e, PX + k]
             velocity[e, 0, k] = robot[e, VX + k]
-            pref[e, 0, k] = to_goal[e, k] * scale
         radius[e, 0] = robot[e, RADIUS] + inflate
         max_speed[e, 0] = v_pref
         compute[e, 0] = True

@@ -1,4 +1,4 @@
-"""Robot-human gaps along one step, as CrowdNav measures them."""
+"""The geometry of one step: robot-human gaps along it, as CrowdNav measures them, and goal distances."""
 
 from __future__ import annotations
 
@@ -9,39 +9,48 @@ from numba import njit
 
 
 @njit(cache=True)
-def _point_to_segment_distance(x1, y1, x2, y2, x3, y3):
-    """Distance from (x3, y3) to the segment (x1, y1)-(x2, y2)."""
-    px, py = x2 - x1, y2 - y1
-    norm_sq = px * px + py * py
-    if norm_sq == 0.0:
-        return math.hypot(x3 - x1, y3 - y1)
-    u = ((x3 - x1) * px + (y3 - y1) * py) / norm_sq
-    u = min(max(u, 0.0), 1.0)
-    return math.hypot(x1 + u * px - x3, y1 + u * py - y3)
+def step_geometry(robot_position, robot_velocity, robot_radius, robot_goal, human_position, human_velocity,
+                  human_radius, human_active, time_step, gaps, min_gap, next_position, goal_distance,
+                  next_goal_distance):
+    """One step of straight motion, in one call: each human's closest surface gap to the robot
+    and the smallest, where the robot ends, and its goal distance before and after.
 
-
-@njit(cache=True)
-def step_gaps(robot_position, robot_velocity, robot_radius, human_position, human_velocity,
-              human_radius, human_active, time_step, out):
-    """Closest surface gap between the robot and each human over one step of straight motion.
-
-    Relative motion of each human w.r.t. the robot over `time_step`; the closest point of that
-    segment to the robot, minus both radii. Negative means collision. Inactive humans get +inf.
+    A gap: the relative motion of the human w.r.t. the robot over `time_step`, the closest point
+    of that segment to the robot, minus both radii. Negative means collision. Inactive humans get
+    +inf, and so does the smallest gap without humans.
 
     Args:
-        robot_position, robot_velocity: (E, 2); robot_radius: (E,).
+        robot_position, robot_velocity, robot_goal: (E, 2); robot_radius: (E,).
         human_position, human_velocity: (E, N, 2); human_radius: (E, N); human_active: (E, N).
-        time_step: seconds. out: (E, N) written in place.
+        time_step: seconds. Written in place: gaps (E, N); min_gap, goal_distance and
+        next_goal_distance (E,); next_position (E, 2).
     """
     n_envs, n_humans = human_position.shape[0], human_position.shape[1]
     for e in range(n_envs):
+        smallest = np.inf
         for i in range(n_humans):
             if not human_active[e, i]:
-                out[e, i] = np.inf
+                gaps[e, i] = np.inf
                 continue
             px = human_position[e, i, 0] - robot_position[e, 0]
             py = human_position[e, i, 1] - robot_position[e, 1]
             ex = px + (human_velocity[e, i, 0] - robot_velocity[e, 0]) * time_step
             ey = py + (human_velocity[e, i, 1] - robot_velocity[e, 1]) * time_step
-            out[e, i] = _point_to_segment_distance(px, py, ex, ey, 0.0, 0.0) - human_radius[e, i] - robot_radius[e]
-
+            # Distance from the robot (the origin) to the segment (px, py)-(ex, ey). Written out
+            # here rather than as a helper: each jitted helper adds ~0.1 s to a first run.
+            sx, sy = ex - px, ey - py
+            norm_sq = sx * sx + sy * sy
+            if norm_sq == 0.0:
+                distance = math.hypot(px, py)
+            else:
+                u = min(max((-px * sx - py * sy) / norm_sq, 0.0), 1.0)
+                distance = math.hypot(px + u * sx, py + u * sy)
+            gap = distance - human_radius[e, i] - robot_radius[e]
+            gaps[e, i] = gap
+            smallest = min(smallest, gap)
+        min_gap[e] = smallest
+        for k in range(2):
+            next_position[e, k] = robot_position[e, k] + robot_velocity[e, k] * time_step
+        goal_distance[e] = math.hypot(robot_position[e, 0] - robot_goal[e, 0], robot_position[e, 1] - robot_goal[e, 1])
+        next_goal_distance[e] = math.hypot(next_position[e, 0] - robot_goal[e, 0],
+                                           next_position[e, 1] - robot_goal[e, 1])

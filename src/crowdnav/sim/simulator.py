@@ -133,7 +133,7 @@ class CrowdSimulator:
             self._planned = self.human_model.velocities(self.state, self.time_step, need) * self.state.human_active[..., None]
         elif need.any():
             velocity = self.human_model.velocities(self.state, self.time_step, need)
-            self._planned[need] = velocity[need] * self.state.human_active[need][..., None]
+            np.copyto(self._planned, velocity * self.state.human_active[..., None], where=need[:, None, None])
         self._stale &= ~need
         return self._planned
 
@@ -145,8 +145,9 @@ class CrowdSimulator:
         """
         s, dt = self.state, self.time_step
         running = np.ones(self.num_envs, dtype=bool) if running is None else np.asarray(running, dtype=bool)
+        everyone = bool(running.all())  # the common case, with fewer array operations
         action = np.asarray(action, dtype=np.float64).reshape(self.num_envs, 2)
-        if not np.isfinite(action[running]).all():
+        if not np.isfinite(action if everyone else action[running]).all():
             raise ValueError("robot action contains NaN or inf")
 
         human_velocity = self.planned_human_velocity(running)
@@ -154,22 +155,27 @@ class CrowdSimulator:
         ctx = step_context(dt, s.robot_position, robot_velocity, s.robot_radius, s.robot_goal, s.human_position,
                            s.human_velocity, s.human_radius, s.human_active, s.human_group, s.time + dt,
                            self.config.time_limit)
-        outcome = (self.termination(ctx) * running).astype(np.int8)  # frozen envs report running
+        outcome = np.asarray(self.termination(ctx), dtype=np.int8)
+        if not everyone:
+            outcome = (outcome * running).astype(np.int8)  # frozen envs report running
         reward, terms = self.reward_fn(ctx, outcome)
-        reward = reward * running
 
-        if running.all():
+        if everyone:
             s.human_velocity[:] = human_velocity
             s.robot_velocity[:] = robot_velocity
             s.robot_heading[:] = robot_heading
+            s.human_position += human_velocity * dt
+            s.robot_position += robot_velocity * dt
+            s.time += dt
         else:
+            reward = reward * running
             s.human_velocity[running] = human_velocity[running]
             s.robot_velocity[running] = robot_velocity[running]
             s.robot_heading[running] = robot_heading[running]
-        step_time = dt * running
-        s.human_position += human_velocity * step_time[:, None, None]
-        s.robot_position += robot_velocity * step_time[:, None]
-        s.time += step_time
+            step_time = dt * running
+            s.human_position += human_velocity * step_time[:, None, None]
+            s.robot_position += robot_velocity * step_time[:, None]
+            s.time += step_time
         if self.config.humans_regoal:
             self._regoal(running)
         self._stale |= running

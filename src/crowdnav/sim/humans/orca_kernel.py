@@ -445,6 +445,18 @@ class AgentArrays:
         return self._arrays
 
 
+def solve(agents: tuple[np.ndarray, ...], obstacles, neighbor_dist: float, max_neighbors: int, time_horizon: float,
+          time_horizon_obst: float, time_step: float) -> np.ndarray:
+    """New velocities (E, A, 2) of the computed agents among `agents` (from `AgentArrays`), zero
+    for the others, with the walls of `obstacles` (`crowdnav.sim.obstacles.ObstacleArrays`)."""
+    o = obstacles
+    out = np.zeros_like(agents[0])
+    walls, use_grid = kernel_options(o.point, o.count, out.shape[1], GRID_MIN_AGENTS)
+    orca_kernel(*agents, float(neighbor_dist), int(max_neighbors), float(time_horizon), float(time_horizon_obst),
+                float(time_step), walls, o.direction, o.next_index, o.prev_index, o.convex, o.count, out, use_grid)
+    return out
+
+
 def kernel_options(o_point, o_count, n_agents, grid_min_agents):
     """(o_point or None, True or None) for `orca_kernel`: None prunes the wall and the grid code
     from the compiled kernel (numba drops `x is None` branches on None arguments), so that a run
