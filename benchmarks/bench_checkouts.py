@@ -1,0 +1,67 @@
+"""A speed change measured in one run: the steady-state steps of `bench_steady_state.py` timed
+for two checkouts of crowdnav (e.g. `git clone . /tmp/base && git -C /tmp/base checkout OLD`),
+alternating round by round, each round a fresh process importing that checkout's `src/`.
+
+    python benchmarks/bench_checkouts.py /tmp/base . [--rounds 6] [--chunks 10]
+
+Prints each checkout's min / median / max over rounds of the per-round medians (µs per env-step)
+and the ratio of the medians (above 1: the second checkout is faster).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+from pathlib import Path
+
+from common import machine
+
+HERE = Path(__file__).resolve().parent
+ROUND = """
+import json, statistics, sys
+sys.path.insert(0, {here!r})
+from bench_steady_state import single_env, vector_env
+chunks = {chunks}
+print(json.dumps({{"Env, 5 humans": statistics.median(single_env(5, 500, chunks)),
+                  "VectorEnv 1024, 50 humans": statistics.median(vector_env(50, 1024, True, 100, chunks))}}))
+"""
+
+
+def one_round(checkout: Path, chunks: int) -> dict[str, float]:
+    env = {**os.environ, "PYTHONPATH": str(checkout / "src")}
+    code = ROUND.format(here=str(HERE), chunks=chunks)
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True).stdout
+    return json.loads(out.strip().splitlines()[-1])
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("first", type=Path, help="a checkout (its src/ is imported)")
+    parser.add_argument("second", type=Path)
+    parser.add_argument("--rounds", type=int, default=6)
+    parser.add_argument("--chunks", type=int, default=10)
+    args = parser.parse_args()
+    checkouts = [args.first.resolve(), args.second.resolve()]
+    for checkout in checkouts:
+        if not (checkout / "src" / "crowdnav").is_dir():
+            parser.error(f"{checkout} is not a crowdnav checkout (no src/crowdnav)")
+    print(f"{machine()}, load average {os.getloadavg()[0]:.2f} before the runs")
+    times: list[dict[str, list[float]]] = [{}, {}]
+    for _ in range(args.rounds):
+        for k, checkout in enumerate(checkouts):
+            for name, value in one_round(checkout, args.chunks).items():
+                times[k].setdefault(name, []).append(value)
+    print(f"| measure | {checkouts[0]} | {checkouts[1]} | first / second |")
+    print("|---|---|---|---|")
+    for name in times[0]:
+        a, b = times[0][name], times[1][name]
+        spread = [f"{min(v):.2f} / {statistics.median(v):.2f} / {max(v):.2f}" for v in (a, b)]
+        print(f"| {name} (µs per env-step) | {spread[0]} | {spread[1]} | {statistics.median(a) / statistics.median(b):.2f} |")
+
+
+if __name__ == "__main__":
+    main()
