@@ -19,6 +19,14 @@ grid:
     seed: 2
     model: runs/sarl_fresh_seed2
   - policy: lm_sarl
+    seed: 0
+    model: src/crowdnav/policies/pretrained/lm_sarl.pt
+  - policy: lm_sarl
+    seed: 1
+    model: runs/lm_sarl_paper_seed1
+  - policy: lm_sarl
+    seed: 2
+    model: runs/lm_sarl_paper_seed2
   - policy: ppo
     seed: 0
     model: runs/study_state/cells/policy=ppo_seed=0_num_humans=10_num_groups=3-f097e287/train
