@@ -49,10 +49,9 @@ class ORCARobot:
         return self._obstacles
 
     def act(self, obs: dict[str, np.ndarray]) -> np.ndarray:
-        robot, humans = obs["robot"], obs["humans"]
+        robot, humans, p = obs["robot"], obs["humans"], self.params
         agents = self._agents.get(humans.shape[0], humans.shape[1] + 1)
-        _fill_agents(robot, humans, obs["human_mask"], float(self.params.radius_margin + self.safety_space), *agents)
-        p = self.params
+        _fill_agents(robot, humans, obs["human_mask"], float(p.radius_margin + self.safety_space), *agents)
         out = solve(agents, self._obstacles_for(obs), p.neighbor_dist, p.max_neighbors, p.time_horizon,
                     p.time_horizon_obst, self.time_step)
         return velocity_to_action(out[:, 0], robot[:, ROBOT.heading], self.kinematics)

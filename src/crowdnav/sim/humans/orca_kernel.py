@@ -15,6 +15,8 @@ import math
 import numpy as np
 from numba import njit
 
+from crowdnav.sim.obstacles import ObstacleArrays
+
 RVO_EPSILON = 1e-5
 
 # Constants passed to the helpers below are wrapped (np.int64(0), np.bool_(True)): numba would
@@ -445,10 +447,10 @@ class AgentArrays:
         return self._arrays
 
 
-def solve(agents: tuple[np.ndarray, ...], obstacles, neighbor_dist: float, max_neighbors: int, time_horizon: float,
-          time_horizon_obst: float, time_step: float) -> np.ndarray:
+def solve(agents: tuple[np.ndarray, ...], obstacles: ObstacleArrays, neighbor_dist: float, max_neighbors: int,
+          time_horizon: float, time_horizon_obst: float, time_step: float) -> np.ndarray:
     """New velocities (E, A, 2) of the computed agents among `agents` (from `AgentArrays`), zero
-    for the others, with the walls of `obstacles` (`crowdnav.sim.obstacles.ObstacleArrays`)."""
+    for the others, with the walls of `obstacles`."""
     o = obstacles
     out = np.zeros_like(agents[0])
     walls, use_grid = kernel_options(o.point, o.count, out.shape[1], GRID_MIN_AGENTS)
