@@ -174,7 +174,7 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
     def _robot_actions(self, actions: np.ndarray) -> np.ndarray:
         if self.actions is not None:
             index = np.asarray(actions, dtype=np.int64).reshape(self.num_envs)
-            if (index < 0).any() or (index >= len(self.actions)).any():
+            if index.min() < 0 or index.max() >= len(self.actions):  # (faster than two .any() on few envs)
                 raise ValueError(f"actions must lie in [0, {len(self.actions)})")
             return self.actions[index]
         space = self.single_action_space
@@ -194,16 +194,16 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
 
     def step(self, actions: np.ndarray):
         running = ~self._ended
-        if self.autoreset_mode == AutoresetMode.NEXT_STEP and self._ended.any():
-            restart = np.flatnonzero(self._ended)
-        else:
-            restart = np.zeros(0, dtype=np.int64)
+        some_ended = bool(self._ended.any())
         result = self.sim.step(self._robot_actions(actions), running=running)
         self.last_step = result
-        if restart.size:
+        if some_ended and self.autoreset_mode == AutoresetMode.NEXT_STEP:
+            restart = np.flatnonzero(self._ended)
             self._restart(restart)
             self._ended[restart] = False
-        done = (result.terminated | result.truncated) & running
+        done = result.terminated | result.truncated
+        if some_ended:
+            done &= running
         infos: dict[str, Any] = {
             "outcome": outcome_names(result.outcome),
             "min_gap": result.min_gap,

@@ -20,6 +20,7 @@ from typing import NamedTuple, Sequence
 import numpy as np
 
 from crowdnav.sim.config import SimConfig
+from crowdnav.sim.fused_step import NONFINITE_ACTION, fused_step_for
 from crowdnav.sim.humans import HUMAN_MODELS, HumanModel
 from crowdnav.sim.kinematics import KINEMATICS, Kinematics
 from crowdnav.sim.outcome import episode_end
@@ -27,7 +28,7 @@ from crowdnav.sim.rewards import REWARDS, RewardFn
 from crowdnav.sim.scenarios import Scenario, make_scenario
 from crowdnav.sim.scenarios.base import sample_episode
 from crowdnav.sim.state import WorldState, empty_state, load_episode, load_episodes, rebuild_obstacles
-from crowdnav.sim.step_context import StepContext, step_context
+from crowdnav.sim.step_context import step_context
 from crowdnav.sim.termination import TERMINATIONS, Termination
 
 
@@ -40,7 +41,6 @@ class StepResult(NamedTuple):
     truncated: np.ndarray  # the time limit
     min_gap: np.ndarray  # metres, closest robot-human surface gap along the step
     reward_terms: dict[str, np.ndarray]
-    context: StepContext
 
 
 @dataclass(frozen=True)
@@ -90,12 +90,19 @@ class CrowdSimulator:
         self.reward_fn = c.reward or make_reward(config)
         self.termination = c.termination or make_termination(config)
         self.time_step = config.time_step
+        self._fused = fused_step_for(self.human_model, self.kinematics, self.reward_fn, self.termination,
+                                     config.time_step, config.time_limit)
         if max_humans is not None and max_humans < self.scenario.max_humans:
             raise ValueError(f"max_humans={max_humans} is below the scenario's {self.scenario.max_humans} humans")
         self.state: WorldState = empty_state(num_envs, max_humans or self.scenario.max_humans, self.scenario.max_walls)
         self.rngs = [np.random.default_rng(0) for _ in range(num_envs)]
         self._planned = np.zeros_like(self.state.human_velocity)  # humans' velocities for the next step
         self._stale = np.ones(num_envs, dtype=bool)  # envs whose _planned is out of date
+
+    @property
+    def fused(self) -> bool:
+        """Whether steps go through the default components' one-kernel step (`crowdnav.sim.fused_step`)."""
+        return self._fused is not None
 
     def reset(self, seeds: Sequence[int], env_ids: Sequence[int] | None = None) -> None:
         """Start a new episode in each of `env_ids` (all envs by default), drawn from its seed."""
@@ -143,13 +150,25 @@ class CrowdSimulator:
         Args:
             action: (E, 2) robot actions in the kinematics' units.
         """
-        s, dt = self.state, self.time_step
         running = np.ones(self.num_envs, dtype=bool) if running is None else np.asarray(running, dtype=bool)
-        everyone = bool(running.all())  # the common case, with fewer array operations
         action = np.asarray(action, dtype=np.float64).reshape(self.num_envs, 2)
-        if not np.isfinite(action if everyone else action[running]).all():
-            raise ValueError("robot action contains NaN or inf")
+        if self._fused is not None:
+            reward, outcome, terms, min_gap = self._fused(self.state, action, self._planned, self._stale & running,
+                                                          running)
+        else:
+            reward, outcome, terms, min_gap = self._general_step(action, running)
+        if self.config.humans_regoal:
+            self._regoal(running)
+        self._stale |= running  # (the planned velocities of the envs that did not run stay valid)
+        terminated, truncated = episode_end(outcome)
+        return StepResult(reward, outcome, terminated, truncated, min_gap, terms)
 
+    def _general_step(self, action: np.ndarray, running: np.ndarray):
+        """Each component in turn (`crowdnav.sim.fused_step` does the default ones in one kernel)."""
+        s, dt = self.state, self.time_step
+        everyone = bool(running.all())  # the common case, with fewer array operations
+        if not np.isfinite(action if everyone else action[running]).all():
+            raise ValueError(NONFINITE_ACTION)
         human_velocity = self.planned_human_velocity(running)
         robot_velocity, robot_heading = self.kinematics.apply(action, s.robot_heading, s.robot_v_pref)
         ctx = step_context(dt, s.robot_position, robot_velocity, s.robot_radius, s.robot_goal, s.human_position,
@@ -176,12 +195,7 @@ class CrowdSimulator:
             s.human_position += human_velocity * step_time[:, None, None]
             s.robot_position += robot_velocity * step_time[:, None]
             s.time += step_time
-        if self.config.humans_regoal:
-            self._regoal(running)
-        self._stale |= running
-
-        terminated, truncated = episode_end(outcome)
-        return StepResult(reward, outcome, terminated, truncated, ctx.min_gap, terms, ctx)
+        return reward, outcome, terms, ctx.min_gap
 
     def _regoal(self, running: np.ndarray) -> None:
         s = self.state

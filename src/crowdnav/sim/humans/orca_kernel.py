@@ -463,7 +463,8 @@ def kernel_options(o_point, o_count, n_agents, grid_min_agents):
     """(o_point or None, True or None) for `orca_kernel`: None prunes the wall and the grid code
     from the compiled kernel (numba drops `x is None` branches on None arguments), so that a run
     without walls or large crowds compiles far less."""
-    return (o_point if o_count.any() else None), (True if n_agents >= grid_min_agents else None)
+    walls = o_point.shape[1] > 0 and bool(o_count.any())  # (a scene without wall slots skips the .any())
+    return (o_point if walls else None), (True if n_agents >= grid_min_agents else None)
 
 
 @njit(cache=True)
