@@ -1,4 +1,4 @@
-"""The default components' one-kernel step plays exactly what the components play one by one."""
+"""The default robot components' one-kernel step plays exactly what the components play one by one."""
 
 from __future__ import annotations
 
@@ -23,6 +23,7 @@ SETTINGS = {
     "mixed crowd sizes (padding)": ("mixed", {}),
     "50 humans (grid neighbours)": ("crowdnav", {"scenario.num_humans": 50, "scenario.circle_radius": 20.0}),
     "no time limit": ("crowdnav", {"time_limit": None}),
+    "social force humans": ("crowdnav", {"human_model": {"type": "social_force"}}),
 }
 
 
@@ -74,6 +75,7 @@ def test_a_changed_component_takes_the_general_path():
     config = load_preset("crowdnav")
     assert CrowdSimulator(config).fused
     assert not CrowdSimulator(load_preset("group_strict")).fused  # the group rules are not fused
+    assert CrowdSimulator(load_preset("group_crossing")).fused  # groups of social-force humans, CrowdNav's rules
     assert not CrowdSimulator(config, components=Components(termination=GeneralTermination())).fused
 
 

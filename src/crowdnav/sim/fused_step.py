@@ -1,14 +1,18 @@
-"""The step of the default components (ORCA humans, holonomic robot, CrowdNav's termination and
+"""The step of the default robot components (holonomic kinematics, CrowdNav's termination and
 reward) in one kernel call.
 
 The simulator's general step calls each component in turn: some 25 small NumPy operations, which
-bound a single env's step at tens of microseconds. When every component is exactly one of these
-defaults (`fused_step_for`), the simulator steps through `FusedStep` instead: the same arithmetic,
-in the same order, in one kernel (ORCA's kernel and `step_geometry` inside it), then NumPy's
-arctan2 for the robot's heading (numba's arctan2 differs from NumPy's by 1 ulp on some inputs; its
-hypot, sqrt, sin and cos do not: `benchmarks/check_numpy_libm.py`). `tests/test_fused_step.py`
-plays episodes through both paths and asserts every array equal bit for bit, so a change to one of
-the components' rules that is not made here fails there.
+bound a single env's step at tens of microseconds. When these components are exactly the default
+ones (`fused_step_for`), the simulator steps through `FusedStep` instead, after the human model
+has given the humans' velocities as usual: the same arithmetic, in the same order, in one kernel
+(`step_geometry` inside it), then NumPy's arctan2 for the robot's heading (numba's arctan2 differs
+from NumPy's by 1 ulp on some inputs; its hypot, sqrt, sin and cos do not:
+`benchmarks/check_numpy_libm.py`). `tests/test_fused_step.py` plays episodes through both paths
+and asserts every array equal bit for bit, so a change to one of the components' rules that is
+not made here fails there.
+
+The human model stays outside the kernel: ORCA's kernel called from inside another kernel costs a
+first run about a second more of compiling (`benchmarks/compile_profile.py`).
 """
 
 from __future__ import annotations
@@ -19,8 +23,6 @@ import numpy as np
 from numba import njit
 
 from crowdnav.sim.collision import step_geometry
-from crowdnav.sim.humans.orca import ORCAHumans, fill_agents
-from crowdnav.sim.humans.orca_kernel import GRID_MIN_AGENTS, AgentArrays, kernel_options, orca_kernel
 from crowdnav.sim.kinematics import Holonomic
 from crowdnav.sim.outcome import COLLISION, RUNNING, SUCCESS, TIMEOUT
 from crowdnav.sim.rewards.crowdnav import CrowdNavReward
@@ -31,35 +33,25 @@ NONFINITE_ACTION = "robot action contains NaN or inf"
 
 
 class FusedStep:
-    """One simulator step of the default components for all envs (see the module docstring)."""
+    """One simulator step of the default robot components for all envs (see the module docstring)."""
 
-    def __init__(self, human_model: ORCAHumans, reward: CrowdNavReward, time_step: float,
-                 time_limit: float | None) -> None:
-        p, r = human_model.params, reward
-        self._orca_args = (float(p.radius_margin), float(p.neighbor_dist), int(p.max_neighbors),
-                           float(p.time_horizon), float(p.time_horizon_obst))
+    def __init__(self, reward: CrowdNavReward, time_step: float, time_limit: float | None) -> None:
         # The termination rule's comparison `elapsed >= time_limit - TIME_EPS`, its operand precomputed,
         # and the reward's constants, its discomfort scale as CrowdNavReward computes it.
         timeout_at = math.inf if time_limit is None else time_limit - TIME_EPS
-        self._rule_args = (float(time_step), timeout_at, float(r.success), float(r.collision),
-                           float(r.discomfort_dist), float(r.discomfort_factor * time_step))
-        self._agents = AgentArrays()
+        self._rule_args = (float(time_step), timeout_at, float(reward.success), float(reward.collision),
+                           float(reward.discomfort_dist), float(reward.discomfort_factor * time_step))
 
-    def __call__(self, state: WorldState, action: np.ndarray, planned: np.ndarray, need: np.ndarray,
-                 running: np.ndarray) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray], np.ndarray]:
-        """Advance the `running` envs of `state` in place; the humans' velocities `planned` are
-        recomputed first (in place) for the `need` envs. Returns reward, outcome, reward terms and
-        min_gap, as the general step does."""
-        s, o = state, state.obstacles
-        e, n = s.human_radius.shape
-        walls, use_grid = kernel_options(o.point, o.count, n + 1, GRID_MIN_AGENTS)
+    def __call__(self, state: WorldState, action: np.ndarray, human_velocity: np.ndarray, running: np.ndarray,
+                 ) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray], np.ndarray]:
+        """Advance the `running` envs of `state` in place, the humans at `human_velocity` (E, N, 2).
+        Returns reward, outcome, reward terms and min_gap, as the general step does."""
+        s, e = state, state.num_envs
         floats = np.empty((5, e))  # reward, its three terms, min_gap
         outcome, turn = np.empty(e, dtype=np.int8), np.empty(e, dtype=np.bool_)
-        valid = fused_kernel(s.human_position, s.human_velocity, s.human_radius, s.human_v_pref, s.human_active,
-                     s.human_goal, s.robot_position, s.robot_velocity, s.robot_radius, s.robot_v_pref,
-                     s.robot_visible, s.robot_goal, s.time, planned, need, running, action,
-                     *self._agents.get(e, n + 1), *self._orca_args, walls, o.direction, o.next_index, o.prev_index,
-                     o.convex, o.count, use_grid, *self._rule_args, floats, outcome, turn)
+        valid = fused_kernel(s.human_position, s.human_velocity, s.human_radius, s.human_active, s.robot_position,
+                             s.robot_velocity, s.robot_radius, s.robot_v_pref, s.robot_goal, s.time, human_velocity,
+                             running, action, *self._rule_args, floats, outcome, turn)
         if not valid:
             raise ValueError(NONFINITE_ACTION)
         # Holonomic's heading follows the motion: NumPy's arctan2, as there.
@@ -68,24 +60,21 @@ class FusedStep:
         return floats[0], outcome, terms, floats[4]
 
 
-def fused_step_for(human_model: object, kinematics: object, reward: object, termination: object,
-                   time_step: float, time_limit: float | None) -> FusedStep | None:
-    """A FusedStep when every component is exactly a default one (not a subclass, which may change
-    a rule), else None."""
-    if (type(human_model) is ORCAHumans and type(kinematics) is Holonomic and type(reward) is CrowdNavReward
-            and type(termination) is CrowdNavTermination):
-        return FusedStep(human_model, reward, time_step, time_limit)
+def fused_step_for(kinematics: object, reward: object, termination: object, time_step: float,
+                   time_limit: float | None) -> FusedStep | None:
+    """A FusedStep when the components are exactly the default ones (not subclasses, which may
+    change a rule), else None."""
+    if type(kinematics) is Holonomic and type(reward) is CrowdNavReward and type(termination) is CrowdNavTermination:
+        return FusedStep(reward, time_step, time_limit)
     return None
 
 
 @njit(cache=True)
-def fused_kernel(human_position, human_velocity, human_radius, human_v_pref, human_active, human_goal,
-                 robot_position, robot_velocity, robot_radius, robot_v_pref, robot_visible, robot_goal, time,
-                 planned, need, running, action, a_position, a_velocity, a_radius, a_max_speed, a_pref, a_compute,
-                 a_observable, radius_margin, neighbor_dist, max_neighbors, time_horizon, time_horizon_obst,
-                 o_point, o_dir, o_next, o_prev, o_convex, o_count, use_grid, time_step, timeout_at,
-                 success_reward, collision_reward, discomfort_dist, discomfort_scale, floats, outcome, turn):
-    """The general step's arithmetic for the default components; see `FusedStep.__call__`.
+def fused_kernel(human_position, human_velocity, human_radius, human_active, robot_position, robot_velocity,
+                 robot_radius, robot_v_pref, robot_goal, time, new_human_velocity, running, action, time_step,
+                 timeout_at, success_reward, collision_reward, discomfort_dist, discomfort_scale, floats, outcome,
+                 turn):
+    """The general step's arithmetic for the default robot components; see `FusedStep.__call__`.
 
     `floats` (5, E) receives reward, success, collision and discomfort terms, min_gap; `outcome`
     (E,) the outcome codes; `turn` (E,) where the robot's heading follows its action. Returns
@@ -95,20 +84,6 @@ def fused_kernel(human_position, human_velocity, human_radius, human_v_pref, hum
     for e in range(n_envs):
         if running[e] and not (math.isfinite(action[e, 0]) and math.isfinite(action[e, 1])):
             return False
-    if need.any():  # ORCAHumans.velocities, then the simulator's masking by human_active
-        fill_agents(human_position, human_velocity, human_radius, human_v_pref, human_active, human_goal,
-                    robot_position, robot_velocity, robot_radius, robot_v_pref, robot_visible, need,
-                    radius_margin, a_position, a_velocity, a_radius, a_max_speed, a_pref, a_compute, a_observable)
-        out = np.zeros_like(a_position)
-        orca_kernel(a_position, a_velocity, a_radius, a_max_speed, a_pref, a_compute, a_observable,
-                    neighbor_dist, max_neighbors, time_horizon, time_horizon_obst, time_step,
-                    o_point, o_dir, o_next, o_prev, o_convex, o_count, out, use_grid)
-        for e in range(n_envs):
-            if need[e]:
-                for i in range(n):
-                    active = 1.0 if human_active[e, i] else 0.0
-                    for k in range(2):
-                        planned[e, i, k] = out[e, i, k] * active
 
     velocity = np.empty((n_envs, 2))  # Holonomic.apply: the action, its speed capped at v_pref
     for e in range(n_envs):
@@ -145,8 +120,8 @@ def fused_kernel(human_position, human_velocity, human_radius, human_v_pref, hum
         if running[e]:  # every agent moves, also on the step that ends the episode
             for i in range(n):
                 for k in range(2):
-                    human_velocity[e, i, k] = planned[e, i, k]
-                    human_position[e, i, k] += planned[e, i, k] * time_step
+                    human_velocity[e, i, k] = new_human_velocity[e, i, k]
+                    human_position[e, i, k] += new_human_velocity[e, i, k] * time_step
             for k in range(2):
                 robot_velocity[e, k] = velocity[e, k]
                 robot_position[e, k] += velocity[e, k] * time_step

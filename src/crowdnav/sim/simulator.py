@@ -90,8 +90,8 @@ class CrowdSimulator:
         self.reward_fn = c.reward or make_reward(config)
         self.termination = c.termination or make_termination(config)
         self.time_step = config.time_step
-        self._fused = fused_step_for(self.human_model, self.kinematics, self.reward_fn, self.termination,
-                                     config.time_step, config.time_limit)
+        self._fused = fused_step_for(self.kinematics, self.reward_fn, self.termination, config.time_step,
+                                     config.time_limit)
         if max_humans is not None and max_humans < self.scenario.max_humans:
             raise ValueError(f"max_humans={max_humans} is below the scenario's {self.scenario.max_humans} humans")
         self.state: WorldState = empty_state(num_envs, max_humans or self.scenario.max_humans, self.scenario.max_walls)
@@ -101,7 +101,7 @@ class CrowdSimulator:
 
     @property
     def fused(self) -> bool:
-        """Whether steps go through the default components' one-kernel step (`crowdnav.sim.fused_step`)."""
+        """Whether steps go through the default robot components' one-kernel step (`crowdnav.sim.fused_step`)."""
         return self._fused is not None
 
     def reset(self, seeds: Sequence[int], env_ids: Sequence[int] | None = None) -> None:
@@ -153,8 +153,8 @@ class CrowdSimulator:
         running = np.ones(self.num_envs, dtype=bool) if running is None else np.asarray(running, dtype=bool)
         action = np.asarray(action, dtype=np.float64).reshape(self.num_envs, 2)
         if self._fused is not None:
-            reward, outcome, terms, min_gap = self._fused(self.state, action, self._planned, self._stale & running,
-                                                          running)
+            human_velocity = self.planned_human_velocity(running)
+            reward, outcome, terms, min_gap = self._fused(self.state, action, human_velocity, running)
         else:
             reward, outcome, terms, min_gap = self._general_step(action, running)
         if self.config.humans_regoal:
