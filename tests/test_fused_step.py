@@ -21,7 +21,7 @@ SETTINGS = {
     "crowdnav": ("crowdnav", {}),
     "walls, visible robot, new goals": ("corridor", {}),
     "mixed crowd sizes (padding)": ("mixed", {}),
-    "120 humans (grid neighbours)": ("crowdnav", {"scenario.num_humans": 120, "scenario.circle_radius": 31.0}),
+    "50 humans (grid neighbours)": ("crowdnav", {"scenario.num_humans": 50, "scenario.circle_radius": 20.0}),
     "no time limit": ("crowdnav", {"time_limit": None}),
     "social force humans": ("crowdnav", {"human_model": {"type": "social_force"}}),
 }

@@ -11,8 +11,8 @@ from NumPy's by 1 ulp on some inputs; its hypot, sqrt, sin and cos do not:
 and asserts every array equal bit for bit, so a change to one of the components' rules that is
 not made here fails there.
 
-The human model stays outside the kernel: ORCA's kernel called from inside another kernel costs a
-first run about a second more of compiling (`benchmarks/compile_profile.py`).
+The human model stays outside the kernel: with ORCA's kernel called from inside this one, a first
+run compiled about 0.7 s longer (`benchmarks/compile_profile.py`: 4.9 against 4.2 s in-process).
 """
 
 from __future__ import annotations

@@ -309,9 +309,9 @@ def _obstacle_lines(px, py, vx, vy, radius, time_horizon_obst, max_speed, e,
         n_lines += 1
     return n_lines
 
-# Below this many agents per env a scan of all agents is faster than the grid (they cross at about
-# 100 agents at the density of 50 humans on a 20 m circle: `python benchmarks/bench_orca_grid.py`).
-GRID_MIN_AGENTS = 100
+# From this many agents per env on, the grid finds neighbours faster than a scan of all agents
+# (over a whole crossing they break even at 50 humans: `python benchmarks/bench_orca_grid.py`).
+GRID_MIN_AGENTS = 48
 
 
 @njit(cache=True)
