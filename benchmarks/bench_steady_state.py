@@ -49,10 +49,10 @@ def vector_env(humans: int, envs: int, batched: bool, warmup: int, chunks: int) 
 def single_env(humans: int, warmup: int, chunks: int) -> list[float]:
     env = CrowdNavEnv(overrides=SETTINGS[humans])
     env.reset(seed=0)
-    rng = np.random.default_rng(0)
+    actions = iter(np.random.default_rng(0).integers(81, size=warmup + 200 * chunks).tolist())  # drawn up front
 
     def step():
-        _, _, terminated, truncated, _ = env.step(int(rng.integers(81)))
+        _, _, terminated, truncated, _ = env.step(next(actions))
         if terminated or truncated:
             env.reset()
 
