@@ -24,6 +24,7 @@ SETTINGS = {
     "50 humans (grid neighbours)": ("crowdnav", {"scenario.num_humans": 50, "scenario.circle_radius": 20.0}),
     "no time limit": ("crowdnav", {"time_limit": None}),
     "social force humans": ("crowdnav", {"human_model": {"type": "social_force"}}),
+    "no humans (infinite gaps)": ("crowdnav", {"scenario.num_humans": 0}),
 }
 
 
