@@ -1,0 +1,164 @@
+"""Issue 14's ratios against the original CrowdNav (vita-epfl/CrowdNav), measured in one run,
+for a machine where the original is installed.
+
+Needs the original's packages importable (`crowd_sim`, `crowd_nav`: `pip install -e` its
+checkout, with python-rvo2 and the `gym` it was written for) and `--crowdnav` naming that
+checkout (its `crowd_nav/configs/env.config`, and `crowd_nav/test.py` for the whole-process
+row). Neither is on the package registries, so this script has not run on the development
+machine; where the original is missing it says so and exits 2, and BENCHMARKS.md labels the
+original's figures as reference figures.
+
+Each row alternates the two implementations round by round (min / median / max over rounds) and
+gives the ratio of the medians (above 1: crowdnav is faster):
+1. one env step, 5 ORCA humans, the same random lattice velocities, test cases in order;
+2. one ORCA robot decision among 5 humans on test case 0's start;
+3. the whole process `python test.py --policy orca` (500 test cases) against `crowdnav evaluate
+   --policy orca --quiet`;
+4. the original's env step against our VectorEnv's per-env step (1024 envs, 5 humans, steady
+   state with autoresets): the original steps its envs one by one.
+
+    python benchmarks/bench_vs_crowdnav.py --crowdnav PATH/TO/CrowdNav [--rounds 7]
+"""
+
+from __future__ import annotations
+
+import argparse
+import configparser
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+from bench_steady_state import vector_env
+from common import machine
+from gymnasium.vector import AutoresetMode
+
+from crowdnav.envs import CrowdNavEnv, CrowdNavVectorEnv
+from crowdnav.policies.orca_robot import ORCARobot
+
+STEPS_PER_ROUND = 2000
+DECISIONS_PER_ROUND = 2000
+
+
+def refuse(message: str) -> None:
+    print(message, file=sys.stderr)
+    sys.exit(2)
+
+
+def original(crowdnav: Path):
+    """The original's env with an ORCA robot, configured from its own env.config."""
+    try:
+        import crowd_sim  # noqa: F401  (registers CrowdSim-v0 with gym)
+        import gym
+        from crowd_sim.envs.policy.orca import ORCA
+        from crowd_sim.envs.utils.action import ActionXY
+        from crowd_sim.envs.utils.robot import Robot
+    except ImportError as error:
+        refuse(f"the original CrowdNav is not importable ({error}); install its checkout with "
+               "`pip install -e PATH/TO/CrowdNav` and python-rvo2 first")
+    config_file = crowdnav / "crowd_nav" / "configs" / "env.config"
+    if not config_file.is_file():
+        refuse(f"no {config_file}: --crowdnav must name the original's checkout")
+    config = configparser.RawConfigParser()
+    config.read(config_file)
+    env = gym.make("CrowdSim-v0")
+    env.configure(config)
+    robot = Robot(config, "robot")
+    robot.set_policy(ORCA())
+    env.set_robot(robot)
+    return env, robot, ActionXY
+
+
+def rounds(runs: dict[str, Callable[[], float]], count: int) -> dict[str, list[float]]:
+    """Each run returns one round's figure; rounds alternate the runs."""
+    times: dict[str, list[float]] = {name: [] for name in runs}
+    for _ in range(count):
+        for name, run in runs.items():
+            times[name].append(run())
+    return times
+
+
+def row(name: str, unit: str, theirs: list[float], ours: list[float]) -> str:
+    spread = [f"{min(t):.2f} / {statistics.median(t):.2f} / {max(t):.2f}" for t in (theirs, ours)]
+    return f"| {name} ({unit}) | {spread[0]} | {spread[1]} | {statistics.median(theirs) / statistics.median(ours):.2f} |"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--crowdnav", type=Path, required=True, help="the original's checkout")
+    parser.add_argument("--rounds", type=int, default=7)
+    args = parser.parse_args()
+    their_env, their_robot, ActionXY = original(args.crowdnav.resolve())
+    our_env = CrowdNavEnv()
+    lattice = our_env.vector.actions  # (81, 2) velocities, the same for both
+    actions = np.random.default_rng(0).integers(len(lattice), size=STEPS_PER_ROUND).tolist()
+    their_actions = [ActionXY(float(lattice[a, 0]), float(lattice[a, 1])) for a in actions]
+    test_cases = their_env.case_size["test"]
+
+    def their_steps() -> float:
+        their_env.reset("test")  # the next test case
+        start = time.perf_counter()
+        for action in their_actions:
+            _, _, done, _ = their_env.step(action)
+            if done:
+                their_env.reset("test")
+        return (time.perf_counter() - start) / len(their_actions) * 1e6
+
+    case = iter(range(10**9))
+
+    def our_steps() -> float:
+        our_env.reset(options={"split": "test", "case": next(case) % test_cases})
+        start = time.perf_counter()
+        for action in actions:
+            _, _, terminated, truncated, _ = our_env.step(action)
+            if terminated or truncated:
+                our_env.reset(options={"split": "test", "case": next(case) % test_cases})
+        return (time.perf_counter() - start) / len(actions) * 1e6
+
+    steps = rounds({"theirs": their_steps, "ours": our_steps}, args.rounds)
+
+    their_ob = their_env.reset("test", 0)
+    decision_env = CrowdNavVectorEnv(1, action_type="continuous", autoreset_mode=AutoresetMode.DISABLED)
+    our_ob, _ = decision_env.reset(options={"split": "test", "cases": [0]})
+    our_robot = ORCARobot(decision_env.config.time_step)
+
+    def timed(decide: Callable[[], object]) -> Callable[[], float]:
+        def run() -> float:
+            start = time.perf_counter()
+            for _ in range(DECISIONS_PER_ROUND):
+                decide()
+            return (time.perf_counter() - start) / DECISIONS_PER_ROUND * 1e6
+        return run
+
+    decisions = rounds({"theirs": timed(lambda: their_robot.act(their_ob)),
+                        "ours": timed(lambda: our_robot.act(our_ob))}, args.rounds)
+
+    def process(command: list[str], cwd: Path | None = None) -> Callable[[], float]:
+        def run() -> float:
+            start = time.perf_counter()
+            subprocess.run(command, cwd=cwd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            return time.perf_counter() - start
+        return run
+
+    processes = rounds({
+        "theirs": process([sys.executable, "test.py", "--policy", "orca"], cwd=args.crowdnav / "crowd_nav"),
+        "ours": process([str(Path(sys.executable).with_name("crowdnav")), "evaluate", "--policy", "orca", "--quiet"]),
+    }, args.rounds)
+
+    batched = vector_env(5, 1024, True, 200, args.rounds)
+
+    print(f"{machine()}; the original CrowdNav at {args.crowdnav}")
+    print("| measure | CrowdNav | crowdnav | CrowdNav / crowdnav |")
+    print("|---|---|---|---|")
+    print(row("single env step, 5 ORCA humans", "µs", steps["theirs"], steps["ours"]))
+    print(row("ORCA robot decision, 5 humans", "µs", decisions["theirs"], decisions["ours"]))
+    print(row("whole process, `evaluate --policy orca`, 500 test episodes", "s", processes["theirs"],
+              processes["ours"]))
+    print(row("their env step / our VectorEnv per env-step, 1024 envs, 5 humans", "µs", steps["theirs"], batched))
+
+
+if __name__ == "__main__":
+    main()
