@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import configparser
+import itertools
 import statistics
 import subprocess
 import sys
@@ -73,8 +74,11 @@ def original(crowdnav: Path):
 
 
 def rounds(runs: dict[str, Callable[[], float]], count: int) -> dict[str, list[float]]:
-    """Each run returns one round's figure; rounds alternate the runs."""
+    """Each run returns one round's figure; rounds alternate the runs, after one warm-up round
+    (numba's cache, the file cache)."""
     times: dict[str, list[float]] = {name: [] for name in runs}
+    for run in runs.values():
+        run()
     for _ in range(count):
         for name, run in runs.items():
             times[name].append(run())
@@ -107,7 +111,7 @@ def main() -> None:
                 their_env.reset("test")
         return (time.perf_counter() - start) / len(their_actions) * 1e6
 
-    case = iter(range(10**9))
+    case = itertools.count()
 
     def our_steps() -> float:
         our_env.reset(options={"split": "test", "case": next(case) % test_cases})
