@@ -1,7 +1,7 @@
 """The step of the default robot components (holonomic kinematics, CrowdNav's termination and
 reward) in one kernel call.
 
-The simulator's general step calls each component in turn: some 25 small NumPy operations, which
+The simulator's general step calls each component in turn: dozens of small NumPy operations, which
 bound a single env's step at tens of microseconds. When these components are exactly the default
 ones (`fused_step_for`), the simulator steps through `FusedStep` instead, after the human model
 has given the humans' velocities as usual: the same arithmetic, in the same order, in one kernel
