@@ -5,7 +5,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+
+from crowdnav.sim.jit import kernel
 
 
 def to_robot_frame(robot: np.ndarray, humans: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -27,7 +28,7 @@ def to_robot_frame(robot: np.ndarray, humans: np.ndarray) -> tuple[np.ndarray, n
     return robot_out, humans_out
 
 
-@njit(cache=True)
+@kernel
 def _rotate_rows(robot, humans, robot_out, humans_out):
     # One compiled loop: the planner rotates 81 candidate states per decision, where NumPy's
     # thirty-odd small array operations cost about a tenth of the decision.

@@ -5,12 +5,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from crowdnav.envs.observation import HUMAN, ROBOT
 from crowdnav.policies.base import velocity_to_action
 from crowdnav.sim.humans.orca import ORCAParams
 from crowdnav.sim.humans.orca_kernel import AgentArrays, solve
+from crowdnav.sim.jit import kernel
 from crowdnav.sim.obstacles import ObstacleArrays, build_obstacles, no_obstacles
 
 
@@ -62,7 +62,7 @@ HX, HVX = HUMAN.position.start, HUMAN.velocity.start
 RADIUS, V_PREF, H_RADIUS = ROBOT.radius, ROBOT.v_pref, HUMAN.radius
 
 
-@njit(cache=True)
+@kernel
 def _fill_agents(robot, humans, human_mask, inflate, position, velocity, radius, max_speed, pref, compute,
                  observable):
     """Write the kernel's agent arrays (E, 1 + N, ...) in one call instead of a dozen small array

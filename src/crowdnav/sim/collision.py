@@ -5,10 +5,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+
+from crowdnav.sim.jit import helper, kernel
 
 
-@njit(cache=True)
+@helper
 def step_geometry(robot_position, robot_velocity, robot_radius, robot_goal, human_position, human_velocity,
                   human_radius, human_active, time_step, gaps, min_gap, next_position, goal_distance,
                   next_goal_distance):
@@ -54,3 +55,14 @@ def step_geometry(robot_position, robot_velocity, robot_radius, robot_goal, huma
         goal_distance[e] = math.hypot(robot_position[e, 0] - robot_goal[e, 0], robot_position[e, 1] - robot_goal[e, 1])
         next_goal_distance[e] = math.hypot(next_position[e, 0] - robot_goal[e, 0],
                                            next_position[e, 1] - robot_goal[e, 1])
+
+
+@kernel
+def step_geometry_from_python(robot_position, robot_velocity, robot_radius, robot_goal, human_position,
+                              human_velocity, human_radius, human_active, time_step, gaps, min_gap, next_position,
+                              goal_distance, next_goal_distance):
+    """`step_geometry` for Python callers (a helper has no CPython wrapper; the fused step's kernel
+    calls the helper itself)."""
+    step_geometry(robot_position, robot_velocity, robot_radius, robot_goal, human_position, human_velocity,
+                  human_radius, human_active, time_step, gaps, min_gap, next_position, goal_distance,
+                  next_goal_distance)

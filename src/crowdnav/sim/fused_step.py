@@ -20,9 +20,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from crowdnav.sim.collision import step_geometry
+from crowdnav.sim.jit import kernel
 from crowdnav.sim.kinematics import Holonomic
 from crowdnav.sim.outcome import COLLISION, RUNNING, SUCCESS, TIMEOUT
 from crowdnav.sim.rewards.crowdnav import CrowdNavReward
@@ -69,7 +69,7 @@ def fused_step_for(kinematics: object, reward: object, termination: object, time
     return None
 
 
-@njit(cache=True)
+@kernel
 def fused_kernel(human_position, human_velocity, human_radius, human_active, robot_position, robot_velocity,
                  robot_radius, robot_v_pref, robot_goal, time, new_human_velocity, running, action, time_step,
                  timeout_at, success_reward, collision_reward, discomfort_dist, discomfort_scale, floats, outcome,

@@ -15,10 +15,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+
+from crowdnav.sim.jit import helper, kernel
 
 
-@njit(cache=True)
+@helper
 def _support_gap(px, py, ux, uy, cx, cy, r, m):
     """min over members k of u . (p - c_k) - r_k."""
     best = np.inf
@@ -29,7 +30,7 @@ def _support_gap(px, py, ux, uy, cx, cy, r, m):
     return best
 
 
-@njit(cache=True)
+@kernel
 def hull_signed_distance(px, py, cx, cy, r, m):
     """Signed distance (metres, negative inside) from (px, py) to the hull of m discs."""
     best = -np.inf
@@ -57,7 +58,7 @@ def hull_signed_distance(px, py, cx, cy, r, m):
     return best
 
 
-@njit(cache=True)
+@helper
 def _next_group(group, active, last):
     """The smallest group id above `last` among the active humans of one row (-1 when none)."""
     gid = -1
@@ -68,7 +69,7 @@ def _next_group(group, active, last):
     return gid
 
 
-@njit(cache=True)
+@kernel
 def group_gaps(robot_position, robot_radius, human_position, human_radius, human_group, human_active, out):
     """Gap (metres) between the robot's disc and each group's space; negative means the disc overlaps it.
 
@@ -105,7 +106,7 @@ def max_groups(max_humans: int) -> int:
     return max_humans // 2
 
 
-@njit(cache=True)
+@kernel
 def reduce_groups(human_position, human_velocity, human_radius, human_group, human_active, out, out_mask):
     """GroupNav's reduced state: one entry per group (lone walkers are groups of one).
 

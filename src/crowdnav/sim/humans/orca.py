@@ -6,9 +6,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
 from crowdnav.sim.humans.orca_kernel import AgentArrays, solve
+from crowdnav.sim.jit import kernel
 from crowdnav.sim.state import WorldState
 
 
@@ -44,7 +44,7 @@ class ORCAHumans:
         return out[:, :-1]
 
 
-@njit(cache=True)
+@kernel
 def _fill_agents(human_position, human_velocity, human_radius, human_v_pref, human_active, human_goal,
                  robot_position, robot_velocity, robot_radius, robot_v_pref, robot_visible, running,
                  radius_margin, position, velocity, radius, max_speed, pref, compute, observable):

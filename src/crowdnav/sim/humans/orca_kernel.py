@@ -15,6 +15,7 @@ import math
 import numpy as np
 from numba import njit
 
+from crowdnav.sim.jit import helper, kernel
 from crowdnav.sim.obstacles import ObstacleArrays
 
 RVO_EPSILON = 1e-5
@@ -28,7 +29,7 @@ def _det(ax, ay, bx, by):
     return ax * by - ay * bx
 
 
-@njit(cache=True)
+@helper
 def _linear_program1(lines, line_no, radius, opt_x, opt_y, direction_opt):
     px, py, dx, dy = lines[line_no, 0], lines[line_no, 1], lines[line_no, 2], lines[line_no, 3]
     dot = px * dx + py * dy
@@ -64,7 +65,7 @@ def _linear_program1(lines, line_no, radius, opt_x, opt_y, direction_opt):
     return True, px + t * dx, py + t * dy
 
 
-@njit(cache=True)
+@helper
 def _linear_program2(lines, n_lines, radius, opt_x, opt_y, direction_opt):
     """Returns (index of the first line that failed or n_lines, result x, result y)."""
     if direction_opt:
@@ -83,7 +84,7 @@ def _linear_program2(lines, n_lines, radius, opt_x, opt_y, direction_opt):
     return n_lines, rx, ry
 
 
-@njit(cache=True)
+@helper
 def _linear_program3(lines, n_lines, n_obst_lines, begin_line, radius, rx, ry, proj):
     distance = 0.0
     for i in range(begin_line, n_lines):
@@ -118,7 +119,7 @@ def _linear_program3(lines, n_lines, n_obst_lines, begin_line, radius, rx, ry, p
     return rx, ry
 
 
-@njit(cache=True)
+@helper
 def _obstacle_lines(px, py, vx, vy, radius, time_horizon_obst, max_speed, e,
                     o_point, o_dir, o_next, o_prev, o_convex, o_count,
                     obst_dist, obst_idx, lines):
@@ -314,7 +315,7 @@ def _obstacle_lines(px, py, vx, vy, radius, time_horizon_obst, max_speed, e,
 GRID_MIN_AGENTS = 48
 
 
-@njit(cache=True)
+@helper
 def _build_grid(position, observable, e, cell_start, cell_items):
     """Bucket env e's observable agents into a uniform grid (counting sort).
 
@@ -357,7 +358,7 @@ def _build_grid(position, observable, e, cell_start, cell_items):
     return x0, y0, cell, nx, ny
 
 
-@njit(cache=True)
+@helper
 def _insert_neighbor(j, d_sq, n_nb, max_neighbors, range_sq, nb_dist, nb_idx):
     """RVO2's insertAgentNeighbor for d_sq < range_sq: keep the max_neighbors closest, sorted.
 
@@ -377,7 +378,7 @@ def _insert_neighbor(j, d_sq, n_nb, max_neighbors, range_sq, nb_dist, nb_idx):
     return n_nb, range_sq
 
 
-@njit(cache=True)
+@helper
 def _grid_neighbors(position, e, i, px, py, range_sq, max_neighbors, grid, cell_start, cell_items,
                     nb_dist, nb_idx):
     """Exact k-nearest search over the grid: rings of cells outward until none can be closer."""
@@ -428,10 +429,10 @@ def orca_velocities(position, velocity, radius, max_speed, pref_velocity, comput
         grid_min_agents: from this many agents per env on, neighbours are found through a uniform
             grid (same neighbours, same order as the brute-force scan, up to exact distance ties).
     """
-    walls, use_grid = kernel_options(o_point, o_count, position.shape[1], grid_min_agents)
+    walls, use_grid = kernel_options((o_point, o_dir, o_next, o_prev, o_convex, o_count), position.shape[1],
+                                     grid_min_agents)
     orca_kernel(position, velocity, radius, max_speed, pref_velocity, compute, observable,
-                neighbor_dist, max_neighbors, time_horizon, time_horizon_obst, time_step,
-                walls, o_dir, o_next, o_prev, o_convex, o_count, out, use_grid)
+                neighbor_dist, max_neighbors, time_horizon, time_horizon_obst, time_step, *walls, out, use_grid)
 
 
 class AgentArrays:
@@ -455,25 +456,31 @@ def solve(agents: tuple[np.ndarray, ...], obstacles: ObstacleArrays, neighbor_di
     for the others, with the walls of `obstacles`."""
     o = obstacles
     out = np.zeros_like(agents[0])
-    walls, use_grid = kernel_options(o.point, o.count, out.shape[1], GRID_MIN_AGENTS)
+    walls, use_grid = kernel_options((o.point, o.direction, o.next_index, o.prev_index, o.convex, o.count),
+                                     out.shape[1], GRID_MIN_AGENTS)
     orca_kernel(*agents, float(neighbor_dist), int(max_neighbors), float(time_horizon), float(time_horizon_obst),
-                float(time_step), walls, o.direction, o.next_index, o.prev_index, o.convex, o.count, out, use_grid)
+                float(time_step), *walls, out, use_grid)
     return out
 
 
-def kernel_options(o_point, o_count, n_agents, grid_min_agents):
-    """(o_point or None, True or None) for `orca_kernel`: None prunes the wall and the grid code
-    from the compiled kernel (numba drops `x is None` branches on None arguments), so that a run
-    without walls or large crowds compiles far less."""
-    walls = o_point.shape[1] > 0 and bool(o_count.any())  # (a scene without wall slots skips the .any())
-    return (o_point if walls else None), (True if n_agents >= grid_min_agents else None)
+NO_WALLS = (None,) * 6
 
 
-@njit(cache=True)
+def kernel_options(walls, n_agents, grid_min_agents):
+    """(the six wall arrays o_* or six Nones, True or None) for `orca_kernel`: None prunes the
+    wall and the grid code from the compiled kernel (numba drops `x is None` branches on None
+    arguments), so that a run without walls or large crowds compiles far less (and unboxes
+    fewer arrays per call)."""
+    o_point, o_count = walls[0], walls[-1]
+    any_wall = o_point.shape[1] > 0 and bool(o_count.any())  # (a scene without wall slots skips the .any())
+    return (walls if any_wall else NO_WALLS), (True if n_agents >= grid_min_agents else None)
+
+
+@kernel
 def orca_kernel(position, velocity, radius, max_speed, pref_velocity, compute, observable,
                 neighbor_dist, max_neighbors, time_horizon, time_horizon_obst, time_step,
                 o_point, o_dir, o_next, o_prev, o_convex, o_count, out, use_grid):
-    """`orca_velocities` for jitted callers, with o_point and use_grid from `kernel_options`."""
+    """`orca_velocities` for jitted callers, with the o_* and use_grid from `kernel_options`."""
     n_envs, n_agents = position.shape[0], position.shape[1]
     max_obst = 0
     if o_point is not None:
@@ -486,8 +493,8 @@ def orca_kernel(position, velocity, radius, max_speed, pref_velocity, compute, o
     obst_idx = np.empty(max_obst + 1, dtype=np.int64)
     inv_th = 1.0 / time_horizon
     inv_dt = 1.0 / time_step
-    cell_start = np.zeros(4 * n_agents + 1, dtype=np.int64)
-    cell_items = np.zeros(n_agents, dtype=np.int64)
+    cell_start = np.empty(4 * n_agents + 1, dtype=np.int64)  # (np.empty like nb_idx: one allocator compiled)
+    cell_items = np.empty(n_agents, dtype=np.int64)
     grid = (0.0, 0.0, 1.0, 0, 0)
     for e in range(n_envs):
         if use_grid is not None:

@@ -11,10 +11,10 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from crowdnav.sim.jit import kernel
 
 
-@njit(cache=True)
+@kernel
 def social_force_velocities(position, velocity, goal, v_pref, group, compute, observable,
                             walls, wall_active, time_step, tau, v0, sigma, step_time, interaction_range,
                             u0, wall_range,

@@ -61,9 +61,10 @@ class CircleCrossing:
         c, n = self.config, self.config.num_humans
         words = np.stack([read_state(rng) for rng in rngs])
         position, radius, v_pref = np.zeros((len(rngs), n, 2)), np.zeros((len(rngs), n)), np.zeros((len(rngs), n))
-        ok = sample_circle_crossings(words, n, c.circle_radius, c.randomize_attributes, c.human_radius,
-                                     c.human_v_pref, c.spawn_clearance, self.robot.radius, MAX_ATTEMPTS,
-                                     RESTART_BUDGET, position, radius, v_pref)
+        ok = np.empty(len(words), dtype=bool)
+        sample_circle_crossings(words, n, c.circle_radius, c.randomize_attributes, c.human_radius, c.human_v_pref,
+                                c.spawn_clearance, self.robot.radius, MAX_ATTEMPTS, RESTART_BUDGET, position, radius,
+                                v_pref, ok)
         if not ok.all():
             raise crowded_error("a circle crosser", redrawn=True)
         for rng, w in zip(rngs, words):

@@ -12,12 +12,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from crowdnav.sim.jit import helper, kernel
 from crowdnav.sim.pcg64 import next_double, uniform
 
 
-@njit(cache=True)
+@helper
 def _try_scene(words, n, circle_radius, randomize, human_radius, human_v_pref, clearance, robot_radius,
                max_attempts, restarted, budget, px, py, pr, v_prefs):
     """One draw of a scene into px, py, pr (robot first) and v_prefs; returns (placed, budget)."""
@@ -58,18 +58,17 @@ def _try_scene(words, n, circle_radius, randomize, human_radius, human_v_pref, c
     return True, budget
 
 
-@njit(cache=True)
+@kernel
 def sample_circle_crossings(words, n, circle_radius, randomize, human_radius, human_v_pref, clearance,
-                            robot_radius, max_attempts, restart_budget, position, radius, v_pref):
+                            robot_radius, max_attempts, restart_budget, position, radius, v_pref, ok):
     """Scenes for each generator state words[k] (K, 4), advanced in place: human starts
-    position (K, n, 2) (goals are their negatives), radius and v_pref (K, n). Returns (K,) bool,
-    false where the crowd did not fit."""
+    position (K, n, 2) (goals are their negatives), radius and v_pref (K, n); ok (K,) bool is
+    set false where the crowd did not fit."""
     k_envs = words.shape[0]
-    ok = np.zeros(k_envs, dtype=np.bool_)
     px, py, pr = np.empty(n + 1), np.empty(n + 1), np.empty(n + 1)
     v_prefs = np.empty(n)
     for k in range(k_envs):
-        restarted, budget = False, restart_budget
+        ok[k], restarted, budget = False, False, restart_budget
         while True:
             placed, budget = _try_scene(words[k], n, circle_radius, randomize, human_radius, human_v_pref,
                                         clearance, robot_radius, max_attempts, restarted, budget, px, py, pr,
@@ -84,4 +83,3 @@ def sample_circle_crossings(words, n, circle_radius, randomize, human_radius, hu
             for i in range(n):
                 position[k, i, 0], position[k, i, 1] = px[i + 1], py[i + 1]
                 radius[k, i], v_pref[k, i] = pr[i + 1], v_prefs[i]
-    return ok
