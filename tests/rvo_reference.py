@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from crowdnav.sim.humans.base import preferred_velocity
-from crowdnav.sim.humans.orca_kernel import GRID_MIN_AGENTS, orca_velocities
+from crowdnav.sim.humans.orca_kernel import BOUNDED_MIN_AGENTS, GRID_MIN_AGENTS, orca_velocities
 from crowdnav.sim.obstacles import build_obstacles
 
 PARAMS = dict(neighbor_dist=10.0, max_neighbors=10, time_horizon=5.0, time_horizon_obst=5.0)
@@ -130,7 +130,8 @@ def one_step_errors(scene: dict, steps: int, time_step: float,
     return np.array(errors)
 
 
-def run_kernel(scene: dict, steps: int, time_step: float, grid_min_agents: int = GRID_MIN_AGENTS) -> np.ndarray:
+def run_kernel(scene: dict, steps: int, time_step: float, grid_min_agents: int = GRID_MIN_AGENTS,
+               bounded_min_agents: int = BOUNDED_MIN_AGENTS) -> np.ndarray:
     """Positions (steps + 1, A, 2) from our kernel, every agent seeing every other."""
     p = PARAMS
     pos = scene["position"][None].astype(np.float64).copy()
@@ -146,7 +147,7 @@ def run_kernel(scene: dict, steps: int, time_step: float, grid_min_agents: int =
         orca_velocities(pos, vel, radius, speed, pref, all_agents, all_agents, p["neighbor_dist"],
                         p["max_neighbors"], p["time_horizon"], p["time_horizon_obst"], time_step,
                         o.point, o.direction, o.next_index, o.prev_index, o.convex, o.count, new_vel,
-                        grid_min_agents)
+                        grid_min_agents, bounded_min_agents)
         # RVO2 stores state in float32; round ours the same way so that only the algorithm differs.
         vel = new_vel.astype(np.float32).astype(np.float64)
         pos = (pos.astype(np.float32) + vel.astype(np.float32) * np.float32(time_step)).astype(np.float64)

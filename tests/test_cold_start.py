@@ -21,7 +21,7 @@ print(json.dumps(compiled))
 """
 
 
-def test_a_default_evaluation_compiles_each_kernel_once_and_no_wall_or_grid_code(tmp_path):
+def test_a_default_evaluation_compiles_each_kernel_once_and_no_code_for_walls_or_large_crowds(tmp_path):
     # An empty cache: kernels loaded from a cache do not compile (nor list) their helpers.
     env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba_cache")}
     out = subprocess.run([sys.executable, "-c", SCRIPT, str(tmp_path / "run")], capture_output=True, text=True,
@@ -30,4 +30,5 @@ def test_a_default_evaluation_compiles_each_kernel_once_and_no_wall_or_grid_code
     assert "crowdnav.sim.humans.orca_kernel._linear_program2" in compiled  # helpers were compiled here
     assert {k: v for k, v in compiled.items() if v != 1} == {}
     kernel = "crowdnav.sim.humans.orca_kernel."
-    assert not {k for k in compiled if k in (kernel + "_obstacle_lines", kernel + "_grid_neighbors", kernel + "_build_grid")}
+    unused = ("_obstacle_lines", "_grid_neighbors", "_build_grid", "_scan_neighbors")  # walls, large crowds
+    assert not {k for k in compiled if k in {kernel + name for name in unused}}

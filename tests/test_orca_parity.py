@@ -46,8 +46,9 @@ def test_large_crowds_use_the_grid_and_still_match_rvo2_step_by_step():
         assert errors.max() < 1e-4
 
 
-def test_grid_search_finds_the_same_neighbours_as_the_brute_force_scan():
+def test_the_grid_and_the_bounded_scan_find_the_same_neighbours_as_the_plain_scan():
+    never = 10**9
     scene = crowd_scene(np.random.default_rng(7), 200)
-    grid = run_kernel(scene, 20, TIME_STEP, grid_min_agents=0)
-    brute = run_kernel(scene, 20, TIME_STEP, grid_min_agents=10**9)
-    np.testing.assert_array_equal(grid, brute)
+    plain = run_kernel(scene, 20, TIME_STEP, grid_min_agents=never, bounded_min_agents=never)
+    np.testing.assert_array_equal(run_kernel(scene, 20, TIME_STEP, grid_min_agents=never, bounded_min_agents=0), plain)
+    np.testing.assert_array_equal(run_kernel(scene, 20, TIME_STEP, grid_min_agents=0), plain)

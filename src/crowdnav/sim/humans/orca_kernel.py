@@ -310,9 +310,13 @@ def _obstacle_lines(px, py, vx, vy, radius, time_horizon_obst, max_speed, e,
         n_lines += 1
     return n_lines
 
-# From this many agents per env on, the grid finds neighbours faster than a scan of all agents
-# (over a whole crossing they break even at 50 humans: `python benchmarks/bench_orca_grid.py`).
-GRID_MIN_AGENTS = 48
+
+# Which neighbour search, by agents per env (`python benchmarks/bench_orca_neighbors.py` times the
+# three on the same crowds): the bounded scan is the fastest up to 200 humans and the grid from
+# about 300. Below BOUNDED_MIN_AGENTS the plain scan is as fast as the bounded one and compiles
+# in a fraction of its time (a first run of CrowdNav's 5 humans compiles only the plain scan).
+BOUNDED_MIN_AGENTS = 8
+GRID_MIN_AGENTS = 300
 
 
 @helper
@@ -378,6 +382,55 @@ def _insert_neighbor(j, d_sq, n_nb, max_neighbors, range_sq, nb_dist, nb_idx):
     return n_nb, range_sq
 
 
+# The scan's distance bound: at least max_neighbors agents closer, and at most this many more.
+BOUND_SLACK = 2
+
+
+@helper
+def _scan_neighbors(position, observable, e, i, px, py, range_sq, max_neighbors, d_row, nb_idx):
+    """RVO2's k nearest neighbours of agent i at (px, py) by a scan of all agents: the
+    max_neighbors closest observable others within range_sq, into nb_idx (room for every agent)
+    sorted by distance, ties in index order (RVO2's sorted insertion keeps them so); returns
+    their count.
+
+    Inserting every agent in range into a sorted list costs a mispredicted branch and a shift
+    each (~26 inserts for 50 agents), so a distance bound comes first: bisection on branch-free
+    counts finds one with at least max_neighbors agents closer and at most BOUND_SLACK more,
+    and only those are sorted. Every agent of the result is closer than the bound, so the result
+    is the plain scan's, bit for bit (`tests/test_orca_neighbors.py`).
+    """
+    n_agents = position.shape[1]
+    count = 0
+    for j in range(n_agents):
+        d_sq = (px - position[e, j, 0]) ** 2 + (py - position[e, j, 1]) ** 2
+        d_row[j] = d_sq if j != i and observable[e, j] else np.inf
+        count += d_row[j] < range_sq
+    bound, low = range_sq, 0.0
+    for _ in range(64 if count > max_neighbors + BOUND_SLACK else 0):  # (exact ties may not separate)
+        mid = 0.5 * (low + bound)
+        count = 0
+        for j in range(n_agents):
+            count += d_row[j] < mid
+        if count < max_neighbors:
+            low = mid
+        else:
+            bound = mid
+            if count <= max_neighbors + BOUND_SLACK:
+                break
+    m = 0
+    for j in range(n_agents):  # branch-free compaction of the agents within the bound
+        nb_idx[m] = j
+        m += d_row[j] < bound
+    for q in range(1, m):  # stable insertion sort by distance
+        j = nb_idx[q]
+        p = q
+        while p > 0 and d_row[j] < d_row[nb_idx[p - 1]]:
+            nb_idx[p] = nb_idx[p - 1]
+            p -= 1
+        nb_idx[p] = j
+    return m if m < max_neighbors else max_neighbors
+
+
 @helper
 def _grid_neighbors(position, e, i, px, py, range_sq, max_neighbors, grid, cell_start, cell_items,
                     nb_dist, nb_idx):
@@ -413,7 +466,8 @@ def _grid_neighbors(position, e, i, px, py, range_sq, max_neighbors, grid, cell_
 
 def orca_velocities(position, velocity, radius, max_speed, pref_velocity, compute, observable,
                     neighbor_dist, max_neighbors, time_horizon, time_horizon_obst, time_step,
-                    o_point, o_dir, o_next, o_prev, o_convex, o_count, out, grid_min_agents):
+                    o_point, o_dir, o_next, o_prev, o_convex, o_count, out, grid_min_agents,
+                    bounded_min_agents=BOUNDED_MIN_AGENTS):
     """New ORCA velocities of every agent with `compute` set, in every env.
 
     Args:
@@ -428,11 +482,13 @@ def orca_velocities(position, velocity, radius, max_speed, pref_velocity, comput
         out: (E, A, 2) written in place.
         grid_min_agents: from this many agents per env on, neighbours are found through a uniform
             grid (same neighbours, same order as the brute-force scan, up to exact distance ties).
+        bounded_min_agents: from this many agents per env on (below the grid), by the bounded
+            scan (`_scan_neighbors`: the same neighbours in the same order as the plain scan).
     """
-    walls, use_grid = kernel_options((o_point, o_dir, o_next, o_prev, o_convex, o_count), position.shape[1],
-                                     grid_min_agents)
+    walls, search = kernel_options((o_point, o_dir, o_next, o_prev, o_convex, o_count), position.shape[1],
+                                   grid_min_agents, bounded_min_agents)
     orca_kernel(position, velocity, radius, max_speed, pref_velocity, compute, observable,
-                neighbor_dist, max_neighbors, time_horizon, time_horizon_obst, time_step, *walls, out, use_grid)
+                neighbor_dist, max_neighbors, time_horizon, time_horizon_obst, time_step, *walls, out, *search)
 
 
 class AgentArrays:
@@ -456,31 +512,34 @@ def solve(agents: tuple[np.ndarray, ...], obstacles: ObstacleArrays, neighbor_di
     for the others, with the walls of `obstacles`."""
     o = obstacles
     out = np.zeros_like(agents[0])
-    walls, use_grid = kernel_options((o.point, o.direction, o.next_index, o.prev_index, o.convex, o.count),
-                                     out.shape[1], GRID_MIN_AGENTS)
+    walls, search = kernel_options((o.point, o.direction, o.next_index, o.prev_index, o.convex, o.count),
+                                   out.shape[1], GRID_MIN_AGENTS, BOUNDED_MIN_AGENTS)
     orca_kernel(*agents, float(neighbor_dist), int(max_neighbors), float(time_horizon), float(time_horizon_obst),
-                float(time_step), *walls, out, use_grid)
+                float(time_step), *walls, out, *search)
     return out
 
 
 NO_WALLS = (None,) * 6
 
 
-def kernel_options(walls, n_agents, grid_min_agents):
-    """(the six wall arrays o_* or six Nones, True or None) for `orca_kernel`: None prunes the
-    wall and the grid code from the compiled kernel (numba drops `x is None` branches on None
-    arguments), so that a run without walls or large crowds compiles far less (and unboxes
-    fewer arrays per call)."""
+def kernel_options(walls, n_agents, grid_min_agents, bounded_min_agents):
+    """(the six wall arrays o_* or six Nones, (use_grid, bounded_scan)) for `orca_kernel`, each
+    flag True or None: None prunes the wall, grid or bounded-scan code from the compiled kernel
+    (numba drops `x is None` branches on None arguments), so that a run without walls or large
+    crowds compiles far less (and unboxes fewer arrays per call)."""
     o_point, o_count = walls[0], walls[-1]
     any_wall = o_point.shape[1] > 0 and bool(o_count.any())  # (a scene without wall slots skips the .any())
-    return (walls if any_wall else NO_WALLS), (True if n_agents >= grid_min_agents else None)
+    use_grid = n_agents >= grid_min_agents
+    bounded_scan = not use_grid and n_agents >= bounded_min_agents
+    return (walls if any_wall else NO_WALLS), (True if use_grid else None, True if bounded_scan else None)
 
 
 @kernel
 def orca_kernel(position, velocity, radius, max_speed, pref_velocity, compute, observable,
                 neighbor_dist, max_neighbors, time_horizon, time_horizon_obst, time_step,
-                o_point, o_dir, o_next, o_prev, o_convex, o_count, out, use_grid):
-    """`orca_velocities` for jitted callers, with the o_* and use_grid from `kernel_options`."""
+                o_point, o_dir, o_next, o_prev, o_convex, o_count, out, use_grid, bounded_scan):
+    """`orca_velocities` for jitted callers, with the o_*, use_grid and bounded_scan from
+    `kernel_options`."""
     n_envs, n_agents = position.shape[0], position.shape[1]
     max_obst = 0
     if o_point is not None:
@@ -488,7 +547,8 @@ def orca_kernel(position, velocity, radius, max_speed, pref_velocity, compute, o
     lines = np.empty((max_neighbors + max_obst, 4))
     proj = np.empty((max_neighbors + max_obst, 4))
     nb_dist = np.empty(max_neighbors + 1)
-    nb_idx = np.empty(max_neighbors + 1, dtype=np.int64)
+    d_row = np.empty(n_agents)
+    nb_idx = np.empty(max_neighbors + n_agents + 1, dtype=np.int64)  # the scan sorts its candidates here
     obst_dist = np.empty(max_obst + 1)
     obst_idx = np.empty(max_obst + 1, dtype=np.int64)
     inv_th = 1.0 / time_horizon
@@ -519,6 +579,9 @@ def orca_kernel(position, velocity, radius, max_speed, pref_velocity, compute, o
                 if use_grid is not None:
                     n_nb = _grid_neighbors(position, e, i, px, py, range_sq, max_neighbors, grid,
                                            cell_start, cell_items, nb_dist, nb_idx)
+                elif bounded_scan is not None:
+                    n_nb = _scan_neighbors(position, observable, e, i, px, py, range_sq, max_neighbors, d_row,
+                                           nb_idx)
                 else:
                     for j in range(n_agents):
                         if j != i and observable[e, j]:
