@@ -1,8 +1,9 @@
 """ORCA (optimal reciprocal collision avoidance) as one numba kernel over envs and agents.
 
 A line-by-line port of RVO2's Agent.cc (van den Berg, Guy, Lin, Manocha), with the k-D tree
-replaced by an exact brute-force k-nearest search, which returns the same neighbours in the same
-(distance) order. Lines are rows [point_x, point_y, direction_x, direction_y].
+replaced by an exact k-nearest search (a scan of all agents, plain or bounded, or a uniform grid
+for large crowds: see GRID_MIN_AGENTS), which returns the same neighbours in the same (distance)
+order. Lines are rows [point_x, point_y, direction_x, direction_y].
 
 Derived from RVO2 (Agent.cc, KdTree.cc), Copyright 2008 University of North Carolina at Chapel
 Hill, licensed under the Apache License, Version 2.0.
