@@ -4,9 +4,11 @@ machine: every kernel compiles).
 
 The three commands alternate, each round in the same order, so that drifts of the machine's
 speed hit all alike; the table gives min / median / max over the rounds. An empty cache is a
-fresh NUMBA_CACHE_DIR per run.
+fresh NUMBA_CACHE_DIR per run. With `--baseline CHECKOUT` (another clone of crowdnav, e.g. an
+older commit) every command also runs from that checkout's `src/`, alternating with this one's,
+both as `python -m crowdnav.cli.main`, and the table adds the ratio of the medians.
 
-    python benchmarks/bench_startup.py [--repeats 5]
+    python benchmarks/bench_startup.py [--repeats 5] [--baseline /tmp/base]
 """
 
 from __future__ import annotations
@@ -15,8 +17,10 @@ import argparse
 import os
 import statistics
 import subprocess
+import sys
 import tempfile
 import time
+from pathlib import Path
 
 from common import machine
 
@@ -28,29 +32,49 @@ RUNS = {
 }
 
 
-def timed(extra: list[str], empty_cache: bool) -> float:
+def timed(extra: list[str], empty_cache: bool, checkout: Path | None = None) -> float:
+    """Seconds of one whole process; `checkout`: run that clone's `src/` through `python -m`."""
+    command = COMMAND + extra
+    env = dict(os.environ)
+    if checkout is not None:
+        command = [sys.executable, "-m", "crowdnav.cli.main", *command[1:]]
+        env["PYTHONPATH"] = str(checkout / "src")
     with tempfile.TemporaryDirectory() as cache:
-        env = {**os.environ, "NUMBA_CACHE_DIR": cache} if empty_cache else None
+        if empty_cache:
+            env["NUMBA_CACHE_DIR"] = cache
         start = time.perf_counter()
-        subprocess.run(COMMAND + extra, check=True, stdout=subprocess.DEVNULL, env=env)
+        subprocess.run(command, check=True, stdout=subprocess.DEVNULL, env=env)
         return time.perf_counter() - start
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--baseline", type=Path, help="another crowdnav checkout, timed alternately")
     args = parser.parse_args()
+    checkouts = {"crowdnav": None} if args.baseline is None else {
+        "baseline": args.baseline.resolve(), "this checkout": Path(__file__).resolve().parents[1]}
     print(f"{machine()}, load average {os.getloadavg()[0]:.2f} before the runs")
-    timed([], False)  # fills the default cache
-    seconds: dict[str, list[float]] = {name: [] for name in RUNS}
+    for checkout in checkouts.values():
+        timed([], False, checkout)  # fills the default cache
+    seconds = {(name, label): [] for name in RUNS for label in checkouts}
     for _ in range(args.repeats):
         for name, (extra, empty_cache) in RUNS.items():
-            seconds[name].append(timed(extra, empty_cache))
+            for label, checkout in checkouts.items():
+                seconds[name, label].append(timed(extra, empty_cache, checkout))
     print(f"load average {os.getloadavg()[0]:.2f} after the runs")
-    print("| `crowdnav evaluate --policy orca` | s (min / median / max) |")
-    print("|---|---|")
-    for name, values in seconds.items():
-        print(f"| {name} | {min(values):.2f} / {statistics.median(values):.2f} / {max(values):.2f} |")
+    spread = {k: f"{min(v):.2f} / {statistics.median(v):.2f} / {max(v):.2f}" for k, v in seconds.items()}
+    if args.baseline is None:
+        print("| `crowdnav evaluate --policy orca` | s (min / median / max) |")
+        print("|---|---|")
+        for name in RUNS:
+            print(f"| {name} | {spread[name, 'crowdnav']} |")
+        return
+    print(f"| `evaluate --policy orca` | {args.baseline}, s | this checkout, s | baseline / this |")
+    print("|---|---|---|---|")
+    for name in RUNS:
+        ratio = statistics.median(seconds[name, "baseline"]) / statistics.median(seconds[name, "this checkout"])
+        print(f"| {name} | {spread[name, 'baseline']} | {spread[name, 'this checkout']} | {ratio:.2f} |")
 
 
 if __name__ == "__main__":
