@@ -395,10 +395,10 @@ def _scan_neighbors(position, observable, e, i, px, py, range_sq, max_neighbors,
     their count.
 
     Inserting every agent in range into a sorted list costs a mispredicted branch and a shift
-    each (~26 inserts for 50 agents), so a distance bound comes first: bisection on branch-free
-    counts finds one with at least max_neighbors agents closer and at most BOUND_SLACK more,
-    and only those are sorted. Every agent of the result is closer than the bound, so the result
-    is the plain scan's, bit for bit (`tests/test_orca_neighbors.py`).
+    each (about k (1 + ln(n / k)) inserts in random order: 26 of 50), so a distance bound comes
+    first: bisection on branch-free counts finds one with at least max_neighbors agents closer
+    and at most BOUND_SLACK more, and only those are sorted. Every agent of the result is closer
+    than the bound, so the result is the plain scan's, bit for bit (`tests/test_orca_neighbors.py`).
     """
     n_agents = position.shape[1]
     count = 0
