@@ -41,10 +41,11 @@ def test_fused_step_equals_the_components_step_by_step(setting):
     envs = 6
     fused = CrowdSimulator(config, envs)
     general = CrowdSimulator(config, envs, components=Components(termination=GeneralTermination()))
+    planning = CrowdSimulator(config, envs, fuse_humans=True)  # ORCA humans planned in the step's kernel too
     assert fused.fused and not general.fused
     rng = np.random.default_rng(7)
     seeds = list(range(100, 100 + envs))
-    for sim in (fused, general):
+    for sim in (fused, general, planning):
         sim.reset(seeds)
     running = np.ones(envs, dtype=bool)
     outcomes = set()
@@ -53,20 +54,25 @@ def test_fused_step_equals_the_components_step_by_step(setting):
         action = rng.uniform(-1.4, 1.4, (envs, 2)) * (rng.random((envs, 1)) > 0.1)
         if step % 3 == 0:  # a lookahead planner reads the planned velocities first: the step reuses them
             np.testing.assert_array_equal(fused.planned_human_velocity(running), general.planned_human_velocity(running))
+            if step % 6 == 0:  # (and the planning step then skips planning them)
+                np.testing.assert_array_equal(planning.planned_human_velocity(running),
+                                              general.planned_human_velocity(running))
         a, b = fused.step(action, running), general.step(action, running)
-        for name in ("reward", "outcome", "terminated", "truncated", "min_gap"):
-            np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
-        assert a.reward_terms.keys() == b.reward_terms.keys()
-        for name in a.reward_terms:
-            np.testing.assert_array_equal(a.reward_terms[name], b.reward_terms[name], err_msg=name)
+        for other in (b, planning.step(action, running)):
+            for name in ("reward", "outcome", "terminated", "truncated", "min_gap"):
+                np.testing.assert_array_equal(getattr(a, name), getattr(other, name), err_msg=name)
+            assert a.reward_terms.keys() == other.reward_terms.keys()
+            for name in a.reward_terms:
+                np.testing.assert_array_equal(a.reward_terms[name], other.reward_terms[name], err_msg=name)
         assert_same_state(fused.state, general.state)
+        assert_same_state(planning.state, general.state)
         outcomes |= set(a.outcome.tolist())
         # Ended envs stay frozen for a few steps (like a disabled autoreset), then restart.
         running &= ~(a.terminated | a.truncated)
         if step % 7 == 6 and not running.all():
             restart = np.flatnonzero(~running)
             seeds = [1000 + step * envs + int(k) for k in restart]
-            for sim in (fused, general):
+            for sim in (fused, general, planning):
                 sim.reset(seeds, restart)
             running[restart] = True
     assert len(outcomes) >= 2  # the episodes ended in more than one way (not only running)
@@ -80,9 +86,11 @@ def test_a_changed_component_takes_the_general_path():
     assert not CrowdSimulator(config, components=Components(termination=GeneralTermination())).fused
 
 
-@pytest.mark.parametrize("components", [None, Components(termination=GeneralTermination())], ids=["fused", "general"])
-def test_a_nonfinite_action_is_refused_and_changes_nothing(components):
-    sim = CrowdSimulator(load_preset("crowdnav"), 2, components=components)
+@pytest.mark.parametrize("components, fuse_humans", [(None, False), (None, True),
+                                                     (Components(termination=GeneralTermination()), False)],
+                         ids=["fused", "fused with humans", "general"])
+def test_a_nonfinite_action_is_refused_and_changes_nothing(components, fuse_humans):
+    sim = CrowdSimulator(load_preset("crowdnav"), 2, components=components, fuse_humans=fuse_humans)
     sim.reset([1, 2])
     before = sim.state.copy()
     with pytest.raises(ValueError, match="NaN or inf"):

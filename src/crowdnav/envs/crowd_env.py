@@ -51,13 +51,15 @@ class CrowdNavEnv(gym.Env):
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         self.vector = CrowdNavVectorEnv(1, preset, config, overrides, action_type, components, observation,
-                                        privileged, AutoresetMode.DISABLED)
+                                        privileged, AutoresetMode.DISABLED, fuse_humans=True)
         self.config = self.vector.config
         self.sim = self.vector.sim
         self.observation_space = self.vector.single_observation_space
         self.action_space = self.vector.single_action_space
         self.render_mode = render_mode
         self.episode_seed: int | None = None
+        actions = self.vector.actions  # each lattice action as the (1, 2) robot actions of a vector step
+        self._velocities = None if actions is None else [actions[i : i + 1].copy() for i in range(len(actions))]
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         super().reset(seed=seed)
@@ -71,12 +73,19 @@ class CrowdNavEnv(gym.Env):
         return unbatch(obs, 0), {"episode_seed": self.episode_seed}
 
     def step(self, action: Any):
-        if self.vector.actions is not None and not 0 <= np.int64(action) < self.action_space.n:  # Discrete.contains
-            raise ValueError(f"action {action!r} is not in {self.action_space}")
-        obs, reward, terminated, truncated, infos = self.vector.step(np.asarray(action)[None])
-        info = {k: v.tolist()[0] for k, v in infos.items()}  # Python scalars
-        info["time"] = float(self.sim.state.time[0])
-        return unbatch(obs, 0), float(reward[0]), bool(terminated[0]), bool(truncated[0]), info
+        if self._velocities is None:
+            obs, reward, terminated, truncated, infos = self.vector.step(np.asarray(action)[None])
+        else:  # the lattice's velocities looked up here (the vector's lookup costs more for one env)
+            try:
+                index = int(action)
+            except (TypeError, ValueError):
+                index = -1
+            if not 0 <= index < len(self._velocities):  # Discrete.contains
+                raise ValueError(f"action {action!r} is not in {self.action_space}")
+            obs, reward, terminated, truncated, infos = self.vector.step_robot_actions(self._velocities[index])
+        info = {k: v.item() for k, v in infos.items()}  # Python scalars
+        info["time"] = self.sim.state.time.item()
+        return unbatch(obs, 0), reward.item(), terminated.item(), truncated.item(), info
 
     def render(self) -> np.ndarray | None:
         return render_frame(self.sim.state, 0) if self.render_mode == "rgb_array" else None

@@ -18,6 +18,7 @@ import numpy as np
 from gymnasium import spaces
 
 from crowdnav.sim.groups import reduce_groups
+from crowdnav.sim.jit import kernel
 from crowdnav.sim.record import EpisodeRecord
 from crowdnav.sim.registry import Registry
 from crowdnav.sim.state import WorldState
@@ -63,16 +64,37 @@ OBSERVATIONS: Registry[ObservationBuilder] = Registry("observation")
 def layout(robot_position: np.ndarray, robot_velocity: np.ndarray, robot_radius: np.ndarray, robot_goal: np.ndarray,
            robot_v_pref: np.ndarray, robot_heading: np.ndarray, human_position: np.ndarray, human_velocity: np.ndarray,
            human_radius: np.ndarray, human_group: np.ndarray, human_mask: np.ndarray) -> dict[str, np.ndarray]:
-    """The default fields from batched arrays: robot (B, ...), humans (B, N, ...); padding zeroed."""
-    robot = np.concatenate([robot_position, robot_velocity, robot_radius[:, None], robot_goal,
-                            robot_v_pref[:, None], robot_heading[:, None]], axis=1)
-    humans = np.concatenate([human_position, human_velocity, human_radius[..., None]], axis=2)
-    group = human_group.astype(np.int64)  # a copy
-    if not human_mask.all():  # most crowds have no padding: skip the masking passes
-        padding = ~human_mask
-        humans[padding] = 0.0
-        group[padding] = -1
-    return {"robot": robot, "humans": humans, "human_mask": human_mask.astype(np.int8), "human_group": group}
+    """The default fields from batched arrays: robot (B, ...), humans (B, N, ...); padding zeroed.
+
+    The inputs are C-contiguous with the WorldState's dtypes (float64, int64 groups, bool mask),
+    so that one compiled kernel serves every caller."""
+    b, n = human_position.shape[:2]
+    robot, humans = np.empty((b, len(ROBOT_FIELDS))), np.empty((b, n, len(HUMAN_FIELDS)))
+    mask, group = np.empty((b, n), dtype=np.int8), np.empty((b, n), dtype=np.int64)
+    _fill_layout(robot_position, robot_velocity, robot_radius, robot_goal, robot_v_pref, robot_heading, human_position,
+                 human_velocity, human_radius, human_group, human_mask, robot, humans, mask, group)
+    return {"robot": robot, "humans": humans, "human_mask": mask, "human_group": group}
+
+
+@kernel
+def _fill_layout(robot_position, robot_velocity, robot_radius, robot_goal, robot_v_pref, robot_heading,
+                 human_position, human_velocity, human_radius, human_group, human_mask, robot, humans, mask, group):
+    """`layout`'s fields written in one call (a lone env's observation took ten NumPy operations)."""
+    for b in range(robot.shape[0]):
+        robot[b, 0], robot[b, 1] = robot_position[b, 0], robot_position[b, 1]
+        robot[b, 2], robot[b, 3] = robot_velocity[b, 0], robot_velocity[b, 1]
+        robot[b, 4] = robot_radius[b]
+        robot[b, 5], robot[b, 6] = robot_goal[b, 0], robot_goal[b, 1]
+        robot[b, 7], robot[b, 8] = robot_v_pref[b], robot_heading[b]
+        for i in range(humans.shape[1]):
+            active = human_mask[b, i]
+            mask[b, i] = 1 if active else 0
+            group[b, i] = human_group[b, i] if active else -1
+            humans[b, i, 0] = human_position[b, i, 0] if active else 0.0
+            humans[b, i, 1] = human_position[b, i, 1] if active else 0.0
+            humans[b, i, 2] = human_velocity[b, i, 0] if active else 0.0
+            humans[b, i, 3] = human_velocity[b, i, 1] if active else 0.0
+            humans[b, i, 4] = human_radius[b, i] if active else 0.0
 
 
 def mask_space(n: int) -> spaces.Box:
@@ -147,11 +169,13 @@ def record_observations(record: EpisodeRecord) -> dict[str, np.ndarray]:
     Walls are left out: the value networks do not see them.
     """
     t, n = record.steps, record.human_radius.shape[0]
-    obs = layout(record.robot_position[:t], record.robot_velocity[:t], np.full(t, record.robot_radius),
-                 np.broadcast_to(record.robot_goal, (t, 2)), np.full(t, record.robot_v_pref),
-                 record.robot_heading[:t], record.human_position[:t], record.human_velocity[:t],
-                 np.broadcast_to(record.human_radius, (t, n)), np.broadcast_to(record.human_group, (t, n)),
-                 np.ones((t, n), dtype=bool))
+    floats = {name: np.ascontiguousarray(getattr(record, name)[:t], dtype=np.float64)
+              for name in ("robot_position", "robot_velocity", "robot_heading", "human_position", "human_velocity")}
+    obs = layout(floats["robot_position"], floats["robot_velocity"], np.full(t, float(record.robot_radius)),
+                 np.tile(np.asarray(record.robot_goal, dtype=np.float64), (t, 1)), np.full(t, float(record.robot_v_pref)),
+                 floats["robot_heading"], floats["human_position"], floats["human_velocity"],
+                 np.tile(np.asarray(record.human_radius, dtype=np.float64), (t, 1)),
+                 np.tile(np.asarray(record.human_group, dtype=np.int64), (t, 1)), np.ones((t, n), dtype=bool))
     obs[PRIVILEGED_KEY] = record.human_velocity[1 : t + 1]
     return obs
 

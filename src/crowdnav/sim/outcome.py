@@ -29,6 +29,7 @@ MAX_OUTCOMES = 127  # codes are int8
 _NAMES = np.array([], dtype=str)
 _TERMINATES = np.array([], dtype=bool)
 _TRUNCATES = np.array([], dtype=bool)
+_ENDS = np.zeros((2, 0), dtype=bool)  # the two above, stacked for kernels
 
 
 def register_outcome(name: str, *, ends_episode: bool = True, success: bool = False, truncation: bool = False) -> int:
@@ -41,10 +42,11 @@ def register_outcome(name: str, *, ends_episode: bool = True, success: bool = Fa
     if len(_KINDS) >= MAX_OUTCOMES:
         raise ValueError(f"at most {MAX_OUTCOMES} outcomes can be registered")
     _KINDS.append(OutcomeKind(len(_KINDS), name, ends_episode, success, truncation))
-    global _NAMES, _TERMINATES, _TRUNCATES
+    global _NAMES, _TERMINATES, _TRUNCATES, _ENDS
     _NAMES = np.array([k.name for k in _KINDS])
     _TERMINATES = np.array([k.ends_episode and not k.truncation for k in _KINDS])
     _TRUNCATES = np.array([k.truncation for k in _KINDS])
+    _ENDS = np.stack([_TERMINATES, _TRUNCATES])
     return len(_KINDS) - 1
 
 
@@ -73,4 +75,9 @@ def outcome_names(codes: np.ndarray) -> np.ndarray:
 def episode_end(codes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(terminated, truncated) boolean arrays for an array of outcome codes."""
     return _TERMINATES[codes], _TRUNCATES[codes]
+
+
+def end_table() -> np.ndarray:
+    """`episode_end`'s lookup for kernels: (2, codes) whether each code terminates, truncates."""
+    return _ENDS
 

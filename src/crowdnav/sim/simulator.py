@@ -20,7 +20,7 @@ from typing import NamedTuple, Sequence
 import numpy as np
 
 from crowdnav.sim.config import SimConfig
-from crowdnav.sim.fused_step import NONFINITE_ACTION, fused_step_for
+from crowdnav.sim.fused_step import NONFINITE_ACTION, FusedORCAStep, fused_step_for
 from crowdnav.sim.humans import HUMAN_MODELS, HumanModel
 from crowdnav.sim.kinematics import KINEMATICS, Kinematics
 from crowdnav.sim.outcome import episode_end
@@ -75,10 +75,12 @@ class CrowdSimulator:
         components: overrides of the components the config names.
         max_humans: pad the state to this many humans (default: the scenario's maximum), e.g. so
             that later settings with larger crowds fit the same arrays.
+        fuse_humans: with the default components and ORCA humans, plan the humans inside the
+            step's kernel too (`FusedORCAStep`: fewer calls per step, a longer first compile).
     """
 
     def __init__(self, config: SimConfig, num_envs: int = 1, components: Components | None = None,
-                 max_humans: int | None = None) -> None:
+                 max_humans: int | None = None, fuse_humans: bool = False) -> None:
         if num_envs < 1:
             raise ValueError(f"num_envs must be at least 1, got {num_envs}")
         c = components or Components()
@@ -91,7 +93,7 @@ class CrowdSimulator:
         self.termination = c.termination or make_termination(config)
         self.time_step = config.time_step
         self._fused = fused_step_for(self.kinematics, self.reward_fn, self.termination, config.time_step,
-                                     config.time_limit)
+                                     config.time_limit, self.human_model if fuse_humans else None)
         if max_humans is not None and max_humans < self.scenario.max_humans:
             raise ValueError(f"max_humans={max_humans} is below the scenario's {self.scenario.max_humans} humans")
         self.state: WorldState = empty_state(num_envs, max_humans or self.scenario.max_humans, self.scenario.max_walls)
@@ -152,16 +154,19 @@ class CrowdSimulator:
         """
         running = np.ones(self.num_envs, dtype=bool) if running is None else np.asarray(running, dtype=bool)
         action = np.asarray(action, dtype=np.float64).reshape(self.num_envs, 2)
-        if self._fused is not None:
-            human_velocity = self.planned_human_velocity(running)
-            reward, outcome, terms, min_gap = self._fused(self.state, action, human_velocity, running)
+        if isinstance(self._fused, FusedORCAStep):  # it plans where stale and marks stale where it ran
+            result = StepResult(*self._fused.step_planning(self.state, action, self._planned, self._stale, running))
         else:
-            reward, outcome, terms, min_gap = self._general_step(action, running)
+            if self._fused is not None:
+                human_velocity = self.planned_human_velocity(running)
+                result = StepResult(*self._fused(self.state, action, human_velocity, running))
+            else:
+                reward, outcome, terms, min_gap = self._general_step(action, running)
+                result = StepResult(reward, outcome, *episode_end(outcome), min_gap, terms)
+            self._stale |= running  # (the planned velocities of the envs that did not run stay valid)
         if self.config.humans_regoal:
             self._regoal(running)
-        self._stale |= running  # (the planned velocities of the envs that did not run stay valid)
-        terminated, truncated = episode_end(outcome)
-        return StepResult(reward, outcome, terminated, truncated, min_gap, terms)
+        return result
 
     def _general_step(self, action: np.ndarray, running: np.ndarray):
         """Each component in turn (`crowdnav.sim.fused_step` does the default ones in one kernel)."""

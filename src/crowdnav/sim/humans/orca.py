@@ -36,7 +36,7 @@ class ORCAHumans:
     def velocities(self, state: WorldState, time_step: float, running: np.ndarray) -> np.ndarray:
         p, s, o = self.params, state, state.obstacles
         agents = self._agents.get(s.num_envs, s.max_humans + 1)
-        _fill_agents(s.human_position, s.human_velocity, s.human_radius, s.human_v_pref, s.human_active,
+        fill_agents(s.human_position, s.human_velocity, s.human_radius, s.human_v_pref, s.human_active,
                      s.human_goal, s.robot_position, s.robot_velocity, s.robot_radius, s.robot_v_pref,
                      s.robot_visible, running, float(p.radius_margin), *agents)
         out = solve(agents, o, p.neighbor_dist, p.max_neighbors, p.time_horizon,
@@ -45,7 +45,7 @@ class ORCAHumans:
 
 
 @kernel
-def _fill_agents(human_position, human_velocity, human_radius, human_v_pref, human_active, human_goal,
+def fill_agents(human_position, human_velocity, human_radius, human_v_pref, human_active, human_goal,
                  robot_position, robot_velocity, robot_radius, robot_v_pref, robot_visible, running,
                  radius_margin, position, velocity, radius, max_speed, pref, compute, observable):
     """Write the kernel's agent arrays (E, N + 1, ...) in one call instead of a dozen small array
