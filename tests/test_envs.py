@@ -10,6 +10,7 @@ from gymnasium.utils.env_checker import check_env
 from gymnasium.vector import AutoresetMode
 
 from crowdnav.envs import ENV_PRESETS, CrowdNavEnv, CrowdNavVectorEnv  # registers the ids
+from crowdnav.envs.observation import OneCallObservation
 from crowdnav.envs.robot_frame import to_robot_frame
 
 
@@ -222,3 +223,32 @@ def test_padding_slots_are_zero_in_a_fresh_observation_the_state_never_sees():
     obs["humans"][:] = 7.0
     np.testing.assert_array_equal(state.human_group, before)
     assert (state.human_position != 7.0).all()
+
+
+@pytest.mark.parametrize("preset", ["crowdnav", "mixed", "corridor"])
+def test_the_single_envs_one_call_kernels_play_what_the_vector_env_plays(preset):
+    # The single env plans ORCA humans inside the step's kernel and writes its observation in one
+    # kernel; a one-env VectorEnv steps through the separate kernels and NumPy: the same, bit for bit.
+    env = CrowdNavEnv(preset=preset)
+    vec = CrowdNavVectorEnv(num_envs=1, preset=preset, autoreset_mode=AutoresetMode.DISABLED)
+    assert isinstance(env.vector.observation, OneCallObservation) and env.vector.fuse_humans
+    assert not isinstance(vec.observation, OneCallObservation) and not vec.fuse_humans
+    rng = np.random.default_rng(3)
+    endings = set()
+    for seed in range(500, 504):
+        single, _ = env.reset(options={"episode_seed": seed})
+        batch, _ = vec.reset(options={"episode_seeds": [seed]})
+        for _ in range(300):
+            assert single.keys() == batch.keys()
+            for key in single:
+                assert single[key].dtype == batch[key].dtype, key
+                np.testing.assert_array_equal(single[key], batch[key][0], err_msg=key)
+            action = int(rng.integers(81))
+            single, reward, terminated, truncated, info = env.step(action)
+            batch, rewards, terminateds, truncateds, infos = vec.step(np.array([action]))
+            assert (reward, terminated, truncated) == (rewards[0], terminateds[0], truncateds[0])
+            assert {k: v for k, v in info.items() if k != "time"} == {k: v[0] for k, v in infos.items()}
+            if terminated or truncated:
+                endings.add(info["outcome"])
+                break
+    assert endings  # every episode ended within its steps

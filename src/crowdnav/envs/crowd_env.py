@@ -8,7 +8,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium.vector import AutoresetMode
 
-from crowdnav.envs.observation import ObservationBuilder, unbatch
+from crowdnav.envs.observation import ObservationBuilder, OneCallObservation, unbatch
 from crowdnav.envs.render import render_frame
 from crowdnav.envs.vector_env import CrowdNavVectorEnv
 from crowdnav.sim.config import SimConfig
@@ -39,7 +39,9 @@ class CrowdNavEnv(gym.Env):
 
     Rendering: render_mode="rgb_array" gives top-down frames (`crowdnav.envs.render`).
 
-    The env steps through a one-env `CrowdNavVectorEnv`, crowdnav's one stepping path.
+    The env steps through a one-env `CrowdNavVectorEnv`, crowdnav's one stepping path, which it asks
+    for its one-call kernels (ORCA humans planned inside the step's kernel, `OneCallObservation`):
+    a lone env's step is bound by calls, not arithmetic, and these compile once per machine.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
@@ -50,6 +52,8 @@ class CrowdNavEnv(gym.Env):
                  observation: str | ObservationBuilder = "humans", privileged: bool = False) -> None:
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+        if observation == "humans":  # the same observation, built in one call
+            observation = OneCallObservation()
         self.vector = CrowdNavVectorEnv(1, preset, config, overrides, action_type, components, observation,
                                         privileged, AutoresetMode.DISABLED, fuse_humans=True)
         self.config = self.vector.config

@@ -64,37 +64,16 @@ OBSERVATIONS: Registry[ObservationBuilder] = Registry("observation")
 def layout(robot_position: np.ndarray, robot_velocity: np.ndarray, robot_radius: np.ndarray, robot_goal: np.ndarray,
            robot_v_pref: np.ndarray, robot_heading: np.ndarray, human_position: np.ndarray, human_velocity: np.ndarray,
            human_radius: np.ndarray, human_group: np.ndarray, human_mask: np.ndarray) -> dict[str, np.ndarray]:
-    """The default fields from batched arrays: robot (B, ...), humans (B, N, ...); padding zeroed.
-
-    The inputs are C-contiguous with the WorldState's dtypes (float64, int64 groups, bool mask),
-    so that one compiled kernel serves every caller."""
-    b, n = human_position.shape[:2]
-    robot, humans = np.empty((b, len(ROBOT_FIELDS))), np.empty((b, n, len(HUMAN_FIELDS)))
-    mask, group = np.empty((b, n), dtype=np.int8), np.empty((b, n), dtype=np.int64)
-    _fill_layout(robot_position, robot_velocity, robot_radius, robot_goal, robot_v_pref, robot_heading, human_position,
-                 human_velocity, human_radius, human_group, human_mask, robot, humans, mask, group)
-    return {"robot": robot, "humans": humans, "human_mask": mask, "human_group": group}
-
-
-@kernel
-def _fill_layout(robot_position, robot_velocity, robot_radius, robot_goal, robot_v_pref, robot_heading,
-                 human_position, human_velocity, human_radius, human_group, human_mask, robot, humans, mask, group):
-    """`layout`'s fields written in one call (a lone env's observation took ten NumPy operations)."""
-    for b in range(robot.shape[0]):
-        robot[b, 0], robot[b, 1] = robot_position[b, 0], robot_position[b, 1]
-        robot[b, 2], robot[b, 3] = robot_velocity[b, 0], robot_velocity[b, 1]
-        robot[b, 4] = robot_radius[b]
-        robot[b, 5], robot[b, 6] = robot_goal[b, 0], robot_goal[b, 1]
-        robot[b, 7], robot[b, 8] = robot_v_pref[b], robot_heading[b]
-        for i in range(humans.shape[1]):
-            active = human_mask[b, i]
-            mask[b, i] = 1 if active else 0
-            group[b, i] = human_group[b, i] if active else -1
-            humans[b, i, 0] = human_position[b, i, 0] if active else 0.0
-            humans[b, i, 1] = human_position[b, i, 1] if active else 0.0
-            humans[b, i, 2] = human_velocity[b, i, 0] if active else 0.0
-            humans[b, i, 3] = human_velocity[b, i, 1] if active else 0.0
-            humans[b, i, 4] = human_radius[b, i] if active else 0.0
+    """The default fields from batched arrays: robot (B, ...), humans (B, N, ...); padding zeroed."""
+    robot = np.concatenate([robot_position, robot_velocity, robot_radius[:, None], robot_goal,
+                            robot_v_pref[:, None], robot_heading[:, None]], axis=1)
+    humans = np.concatenate([human_position, human_velocity, human_radius[..., None]], axis=2)
+    group = human_group.astype(np.int64)  # a copy
+    if np.count_nonzero(human_mask) < human_mask.size:  # most crowds have no padding: skip the masking passes
+        padding = ~human_mask
+        humans[padding] = 0.0
+        group[padding] = -1
+    return {"robot": robot, "humans": humans, "human_mask": human_mask.astype(np.int8), "human_group": group}
 
 
 def mask_space(n: int) -> spaces.Box:
@@ -119,13 +98,53 @@ class DefaultObservation:
 
     def observe(self, state: WorldState) -> dict[str, np.ndarray]:
         s = state
-        obs = layout(s.robot_position, s.robot_velocity, s.robot_radius, s.robot_goal, s.robot_v_pref,
-                     s.robot_heading, s.human_position, s.human_velocity, s.human_radius, s.human_group,
-                     s.human_active)
+        obs = self.layout(s)
         if s.walls.shape[1]:
             obs["walls"] = np.where(s.wall_active[..., None], s.walls, 0.0)
             obs["wall_mask"] = s.wall_active.astype(np.int8)
         return obs
+
+    def layout(self, s: WorldState) -> dict[str, np.ndarray]:
+        """The robot and human fields (`layout`)."""
+        return layout(s.robot_position, s.robot_velocity, s.robot_radius, s.robot_goal, s.robot_v_pref,
+                      s.robot_heading, s.human_position, s.human_velocity, s.human_radius, s.human_group,
+                      s.human_active)
+
+
+class OneCallObservation(DefaultObservation):
+    """DefaultObservation's fields written by one kernel (`_fill_layout`) instead of ten NumPy calls,
+    which bound a lone env's observation. Compiling the kernel costs a first run about 0.3 s, so
+    only `CrowdNavEnv` builds its observations so (`tests/test_envs.py` asserts them equal)."""
+
+    def layout(self, s: WorldState) -> dict[str, np.ndarray]:
+        e, n = s.human_position.shape[:2]
+        robot, humans = np.empty((e, len(ROBOT_FIELDS))), np.empty((e, n, len(HUMAN_FIELDS)))
+        mask, group = np.empty((e, n), dtype=np.int8), np.empty((e, n), dtype=np.int64)
+        _fill_layout(s.robot_position, s.robot_velocity, s.robot_radius, s.robot_goal, s.robot_v_pref, s.robot_heading,
+                     s.human_position, s.human_velocity, s.human_radius, s.human_group, s.human_active, robot, humans,
+                     mask, group)
+        return {"robot": robot, "humans": humans, "human_mask": mask, "human_group": group}
+
+
+@kernel
+def _fill_layout(robot_position, robot_velocity, robot_radius, robot_goal, robot_v_pref, robot_heading,
+                 human_position, human_velocity, human_radius, human_group, human_mask, robot, humans, mask, group):
+    """`layout`'s fields, for `OneCallObservation`."""
+    for b in range(robot.shape[0]):
+        robot[b, 0], robot[b, 1] = robot_position[b, 0], robot_position[b, 1]
+        robot[b, 2], robot[b, 3] = robot_velocity[b, 0], robot_velocity[b, 1]
+        robot[b, 4] = robot_radius[b]
+        robot[b, 5], robot[b, 6] = robot_goal[b, 0], robot_goal[b, 1]
+        robot[b, 7], robot[b, 8] = robot_v_pref[b], robot_heading[b]
+        for i in range(humans.shape[1]):
+            active = human_mask[b, i]
+            mask[b, i] = 1 if active else 0
+            group[b, i] = human_group[b, i] if active else -1
+            humans[b, i, 0] = human_position[b, i, 0] if active else 0.0
+            humans[b, i, 1] = human_position[b, i, 1] if active else 0.0
+            humans[b, i, 2] = human_velocity[b, i, 0] if active else 0.0
+            humans[b, i, 3] = human_velocity[b, i, 1] if active else 0.0
+            humans[b, i, 4] = human_radius[b, i] if active else 0.0
 
 
 class GroupObservation(DefaultObservation):
@@ -169,13 +188,11 @@ def record_observations(record: EpisodeRecord) -> dict[str, np.ndarray]:
     Walls are left out: the value networks do not see them.
     """
     t, n = record.steps, record.human_radius.shape[0]
-    floats = {name: np.ascontiguousarray(getattr(record, name)[:t], dtype=np.float64)
-              for name in ("robot_position", "robot_velocity", "robot_heading", "human_position", "human_velocity")}
-    obs = layout(floats["robot_position"], floats["robot_velocity"], np.full(t, float(record.robot_radius)),
-                 np.tile(np.asarray(record.robot_goal, dtype=np.float64), (t, 1)), np.full(t, float(record.robot_v_pref)),
-                 floats["robot_heading"], floats["human_position"], floats["human_velocity"],
-                 np.tile(np.asarray(record.human_radius, dtype=np.float64), (t, 1)),
-                 np.tile(np.asarray(record.human_group, dtype=np.int64), (t, 1)), np.ones((t, n), dtype=bool))
+    obs = layout(record.robot_position[:t], record.robot_velocity[:t], np.full(t, record.robot_radius),
+                 np.broadcast_to(record.robot_goal, (t, 2)), np.full(t, record.robot_v_pref),
+                 record.robot_heading[:t], record.human_position[:t], record.human_velocity[:t],
+                 np.broadcast_to(record.human_radius, (t, n)), np.broadcast_to(record.human_group, (t, n)),
+                 np.ones((t, n), dtype=bool))
     obs[PRIVILEGED_KEY] = record.human_velocity[1 : t + 1]
     return obs
 

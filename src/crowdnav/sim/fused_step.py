@@ -140,12 +140,11 @@ def fused_kernel(human_position, human_velocity, human_radius, human_active, rob
             return False
 
     velocity = np.empty((n_envs, 2))  # Holonomic.apply: the action, its speed capped at v_pref
-    turn = np.empty(n_envs, dtype=np.bool_)
+    speed = np.empty(n_envs)  # (a float array: a bool one would compile another np.empty)
     for e in range(n_envs):
-        speed = math.hypot(action[e, 0], action[e, 1])
-        scale = robot_v_pref[e] / max(speed, 1e-12) if speed > robot_v_pref[e] else 1.0
+        speed[e] = math.hypot(action[e, 0], action[e, 1])
+        scale = robot_v_pref[e] / max(speed[e], 1e-12) if speed[e] > robot_v_pref[e] else 1.0
         velocity[e, 0], velocity[e, 1] = action[e, 0] * scale, action[e, 1] * scale
-        turn[e] = speed > 1e-9
 
     # step_context: the geometry of the step, the humans at their velocities from before it.
     gaps, next_position = np.empty((n_envs, n)), np.empty((n_envs, 2))
@@ -181,7 +180,7 @@ def fused_kernel(human_position, human_velocity, human_radius, human_active, rob
             for k in range(2):
                 robot_velocity[e, k] = velocity[e, k]
                 robot_position[e, k] += velocity[e, k] * time_step
-            if turn[e]:
+            if speed[e] > 1e-9:  # Holonomic: the heading follows the motion
                 robot_heading[e] = heading[e]
             time[e] += time_step
     return True
