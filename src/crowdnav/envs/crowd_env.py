@@ -10,7 +10,7 @@ from gymnasium.vector import AutoresetMode
 
 from crowdnav.envs.observation import ObservationBuilder, OneCallObservation, unbatch
 from crowdnav.envs.render import render_frame
-from crowdnav.envs.vector_env import CrowdNavVectorEnv
+from crowdnav.envs.vector_env import CrowdNavVectorEnv, env_info
 from crowdnav.sim.config import SimConfig
 from crowdnav.sim.simulator import Components
 
@@ -77,19 +77,25 @@ class CrowdNavEnv(gym.Env):
         return unbatch(obs, 0), {"episode_seed": self.episode_seed}
 
     def step(self, action: Any):
-        if self._velocities is None:
-            obs, reward, terminated, truncated, infos = self.vector.step(np.asarray(action)[None])
-        else:  # the lattice's velocities looked up here (the vector's lookup costs more for one env)
-            try:
-                index = int(action)
-            except (TypeError, ValueError):
-                index = -1
-            if not 0 <= index < len(self._velocities):  # Discrete.contains
-                raise ValueError(f"action {action!r} is not in {self.action_space}")
-            obs, reward, terminated, truncated, infos = self.vector.step_robot_actions(self._velocities[index])
-        info = {k: v.item() for k, v in infos.items()}  # Python scalars
+        # (the vector's step would build batched infos for this one env: its own are built here)
+        result, _ = self.vector.advance(self._robot_action(action))
+        info = env_info(result, 0, self.episode_seed)
         info["time"] = self.sim.state.time.item()
-        return unbatch(obs, 0), reward.item(), terminated.item(), truncated.item(), info
+        return (unbatch(self.vector.observe(), 0), result.reward.item(), result.terminated.item(),
+                result.truncated.item(), info)
+
+    def _robot_action(self, action: Any) -> np.ndarray:
+        """The (1, 2) robot action of a Gymnasium action (a lattice action looked up here: the
+        vector's lookup costs more for one env)."""
+        if self._velocities is None:
+            return self.vector.robot_actions(np.asarray(action)[None])
+        try:
+            index = int(action)
+        except (TypeError, ValueError):
+            index = -1
+        if not 0 <= index < len(self._velocities):  # Discrete.contains
+            raise ValueError(f"action {action!r} is not in {self.action_space}")
+        return self._velocities[index]
 
     def render(self) -> np.ndarray | None:
         return render_frame(self.sim.state, 0) if self.render_mode == "rgb_array" else None

@@ -19,7 +19,7 @@ from crowdnav.envs.observation import PRIVILEGED_KEY, BIG, ObservationBuilder, m
 from crowdnav.presets import load_preset
 from crowdnav.sim.config import SimConfig
 from crowdnav.sim.obstacles import build_obstacles
-from crowdnav.sim.outcome import outcome_names
+from crowdnav.sim.outcome import outcome_name, outcome_names
 from crowdnav.sim.pcg64 import generator_from_state, generator_state
 from crowdnav.sim.simulator import Components, CrowdSimulator, StepResult
 from crowdnav.sim.splits import case_seed, random_train_seed
@@ -178,7 +178,8 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
         self._ended[envs] = False
         return self.observe(), {"episode_seed": self.episode_seeds.copy()}
 
-    def _robot_actions(self, actions: np.ndarray) -> np.ndarray:
+    def robot_actions(self, actions: np.ndarray) -> np.ndarray:
+        """The robot actions (E, 2) in the kinematics' units of `actions` from the action space."""
         if self.actions is not None:
             index = np.asarray(actions, dtype=np.int64).reshape(self.num_envs)
             if index.min() < 0 or index.max() >= len(self.actions):  # (faster than two .any() on few envs)
@@ -200,11 +201,24 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
         self.episode_seeds[envs] = seeds
 
     def step(self, actions: np.ndarray):
-        return self.step_robot_actions(self._robot_actions(actions))
+        result, done = self.advance(self.robot_actions(actions))
+        infos = step_infos(result, self.episode_seeds)
+        if self.autoreset_mode == AutoresetMode.SAME_STEP and done.any():
+            ended = np.flatnonzero(done)
+            final_obs = unbatch_all(self.observe(), ended, self.num_envs)
+            final_info = np.full(self.num_envs, None, dtype=object)
+            for env in ended:
+                final_info[env] = {k: v[env] for k, v in infos.items()}
+            self._restart(ended)
+            infos["episode_seed"] = self.episode_seeds.copy()
+            infos.update(final_obs=final_obs, _final_obs=done, final_info=final_info, _final_info=done)
+        return self.observe(), result.reward, result.terminated, result.truncated, infos
 
-    def step_robot_actions(self, robot_actions: np.ndarray):
-        """`step` with the actions already in the kinematics' units (E, 2): looked up in the action
-        lattice or clipped to the continuous space by the caller (`CrowdNavEnv` looks them up)."""
+    def advance(self, robot_actions: np.ndarray) -> tuple[StepResult, np.ndarray]:
+        """`step` of robot actions (E, 2) in the kinematics' units (`robot_actions`) without its
+        observation and infos, for a caller that builds its own (`CrowdNavEnv`): the step's result
+        and done (E,), the episodes that ended in it. Under SAME_STEP autoreset the ended envs
+        restart only through `step`, which returns their last observation."""
         some_ended = np.count_nonzero(self._ended) > 0  # (count_nonzero: 3x faster than .any() on few envs)
         running = ~self._ended if some_ended else self._everyone
         result = self.sim.step(robot_actions, running=running)
@@ -216,25 +230,27 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
         done = result.terminated | result.truncated
         if some_ended:
             done &= running
-        infos: dict[str, Any] = {
-            "outcome": outcome_names(result.outcome),
-            "min_gap": result.min_gap,
-            "episode_seed": self.episode_seeds.copy(),
-        }
-        for term, value in result.reward_terms.items():
-            infos["reward_" + term] = value
-        if self.autoreset_mode == AutoresetMode.SAME_STEP and done.any():
-            ended = np.flatnonzero(done)
-            final_obs = unbatch_all(self.observe(), ended, self.num_envs)
-            final_info = np.full(self.num_envs, None, dtype=object)
-            for env in ended:
-                final_info[env] = {k: v[env] for k, v in infos.items()}
-            self._restart(ended)
-            infos["episode_seed"] = self.episode_seeds.copy()
-            infos.update(final_obs=final_obs, _final_obs=done, final_info=final_info, _final_info=done)
-        else:
+        if self.autoreset_mode != AutoresetMode.SAME_STEP:
             self._ended = self._ended | done  # (rebinding: twice as fast as |= on few envs)
-        return self.observe(), result.reward, result.terminated, result.truncated, infos
+        return result, done
+
+
+def step_infos(result: StepResult, episode_seeds: np.ndarray) -> dict[str, np.ndarray]:
+    """A step's infos, arrays (E,): outcome names, min_gap, episode seeds, reward_<term> of each term."""
+    infos: dict[str, Any] = {"outcome": outcome_names(result.outcome), "min_gap": result.min_gap,
+                             "episode_seed": episode_seeds.copy()}
+    for term, value in result.reward_terms.items():
+        infos["reward_" + term] = value
+    return infos
+
+
+def env_info(result: StepResult, env: int, episode_seed: int) -> dict[str, Any]:
+    """`step_infos` of env `env` as Python scalars (without building the arrays)."""
+    info: dict[str, Any] = {"outcome": outcome_name(result.outcome[env]), "min_gap": result.min_gap[env].item(),
+                            "episode_seed": episode_seed}
+    for term, value in result.reward_terms.items():
+        info["reward_" + term] = value[env].item()
+    return info
 
 
 def unbatch_all(obs: dict[str, np.ndarray], envs: np.ndarray, num_envs: int) -> np.ndarray:

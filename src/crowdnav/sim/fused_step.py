@@ -205,9 +205,10 @@ def fused_orca_kernel(human_position, human_velocity, human_radius, human_v_pref
         any_need = any_need or need[e]
     if any_need:
         shape = (n_envs, n + 1)
-        position, velocity, pref = np.empty(shape + (2,)), np.empty(shape + (2,)), np.empty(shape + (2,))
-        radius, max_speed = np.empty(shape), np.empty(shape)
-        compute, observable = np.empty(shape, dtype=np.bool_), np.empty(shape, dtype=np.bool_)
+        vectors, scalars = np.empty((3,) + shape + (2,)), np.empty((2,) + shape)  # (three allocations, not seven)
+        masks = np.empty((2,) + shape, dtype=np.bool_)
+        position, velocity, pref = vectors[0], vectors[1], vectors[2]
+        radius, max_speed, compute, observable = scalars[0], scalars[1], masks[0], masks[1]
         fill_agents(human_position, human_velocity, human_radius, human_v_pref, human_active, human_goal,
                     robot_position, robot_velocity, robot_radius, robot_v_pref, robot_visible, need, radius_margin,
                     position, velocity, radius, max_speed, pref, compute, observable)

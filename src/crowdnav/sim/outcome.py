@@ -67,6 +67,11 @@ def outcome_kind(name_or_code: str | int) -> OutcomeKind:
     raise ValueError(f"unknown outcome {name_or_code!r}; registered: {[k.name for k in _KINDS]}")
 
 
+def outcome_name(code: int) -> str:
+    """The name of one outcome code."""
+    return _KINDS[code].name
+
+
 def outcome_names(codes: np.ndarray) -> np.ndarray:
     """Names (same shape) of an array of outcome codes."""
     return _NAMES[codes]

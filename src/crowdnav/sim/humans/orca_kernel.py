@@ -548,14 +548,19 @@ def orca_kernel(position, velocity, radius, max_speed, pref_velocity, compute, o
     lines = np.empty((max_neighbors + max_obst, 4))
     proj = np.empty((max_neighbors + max_obst, 4))
     nb_dist = np.empty(max_neighbors + 1)
-    d_row = np.empty(n_agents)
     nb_idx = np.empty(max_neighbors + n_agents + 1, dtype=np.int64)  # the scan sorts its candidates here
-    obst_dist = np.empty(max_obst + 1)
-    obst_idx = np.empty(max_obst + 1, dtype=np.int64)
+    # Scratch of the walls, the bounded scan and the grid only where they run (a lone env's step
+    # is bound by such calls).
+    if o_point is not None:
+        obst_dist = np.empty(max_obst + 1)
+        obst_idx = np.empty(max_obst + 1, dtype=np.int64)
+    if bounded_scan is not None:
+        d_row = np.empty(n_agents)
+    if use_grid is not None:
+        cell_start = np.empty(4 * n_agents + 1, dtype=np.int64)  # (np.empty like nb_idx: one allocator compiled)
+        cell_items = np.empty(n_agents, dtype=np.int64)
     inv_th = 1.0 / time_horizon
     inv_dt = 1.0 / time_step
-    cell_start = np.empty(4 * n_agents + 1, dtype=np.int64)  # (np.empty like nb_idx: one allocator compiled)
-    cell_items = np.empty(n_agents, dtype=np.int64)
     grid = (0.0, 0.0, 1.0, 0, 0)
     for e in range(n_envs):
         if use_grid is not None:
