@@ -245,11 +245,12 @@ def step_infos(result: StepResult, episode_seeds: np.ndarray) -> dict[str, np.nd
 
 
 def env_info(result: StepResult, env: int, episode_seed: int) -> dict[str, Any]:
-    """`step_infos` of env `env` as Python scalars (without building the arrays)."""
-    info: dict[str, Any] = {"outcome": outcome_name(result.outcome[env]), "min_gap": result.min_gap[env].item(),
+    """`step_infos` of env `env` as Python scalars (without building the arrays; `.item(env)` is
+    four times faster than `[env].item()`)."""
+    info: dict[str, Any] = {"outcome": outcome_name(result.outcome.item(env)), "min_gap": result.min_gap.item(env),
                             "episode_seed": episode_seed}
     for term, value in result.reward_terms.items():
-        info["reward_" + term] = value[env].item()
+        info["reward_" + term] = value.item(env)
     return info
 
 

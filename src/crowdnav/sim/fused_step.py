@@ -100,10 +100,9 @@ class FusedORCAStep(FusedStep):
         """`FusedStep.__call__`, the humans at `planned` (E, N, 2), first planned afresh where `stale`
         (E,) and running (what `CrowdSimulator.planned_human_velocity` does); `stale` is then set
         where the step ran. Both are updated in place."""
-        s, o = state, state.obstacles
-        walls, search = kernel_options((o.point, o.direction, o.next_index, o.prev_index, o.convex, o.count),
-                                       s.max_humans + 1, GRID_MIN_AGENTS, BOUNDED_MIN_AGENTS)
-        floats, outcome, flags = _outputs(s.num_envs)
+        s = state
+        walls, search = kernel_options(s.obstacles, s.human_position.shape[1] + 1, GRID_MIN_AGENTS, BOUNDED_MIN_AGENTS)
+        floats, outcome, flags = _outputs(s.human_position.shape[0])
         valid = fused_orca_kernel(s.human_position, s.human_velocity, s.human_radius, s.human_v_pref, s.human_active,
                                   s.human_goal, s.robot_position, s.robot_velocity, s.robot_radius, s.robot_v_pref,
                                   s.robot_visible, s.robot_goal, s.robot_heading, s.time, planned, stale, running,

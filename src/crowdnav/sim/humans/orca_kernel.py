@@ -513,8 +513,7 @@ def solve(agents: tuple[np.ndarray, ...], obstacles: ObstacleArrays, neighbor_di
     for the others, with the walls of `obstacles`."""
     o = obstacles
     out = np.zeros_like(agents[0])
-    walls, search = kernel_options((o.point, o.direction, o.next_index, o.prev_index, o.convex, o.count),
-                                   out.shape[1], GRID_MIN_AGENTS, BOUNDED_MIN_AGENTS)
+    walls, search = kernel_options(o, out.shape[1], GRID_MIN_AGENTS, BOUNDED_MIN_AGENTS)
     orca_kernel(*agents, float(neighbor_dist), int(max_neighbors), float(time_horizon), float(time_horizon_obst),
                 float(time_step), *walls, out, *search)
     return out
@@ -524,10 +523,11 @@ NO_WALLS = (None,) * 6
 
 
 def kernel_options(walls, n_agents, grid_min_agents, bounded_min_agents):
-    """(the six wall arrays o_* or six Nones, (use_grid, bounded_scan)) for `orca_kernel`, each
-    flag True or None: None prunes the wall, grid or bounded-scan code from the compiled kernel
-    (numba drops `x is None` branches on None arguments), so that a run without walls or large
-    crowds compiles far less (and unboxes fewer arrays per call)."""
+    """(the six wall arrays o_* of `walls` (an ObstacleArrays, or a tuple in its order) or six Nones,
+    (use_grid, bounded_scan)) for `orca_kernel`, each flag True or None: None prunes the wall, grid
+    or bounded-scan code from the compiled kernel (numba drops `x is None` branches on None
+    arguments), so that a run without walls or large crowds compiles far less (and unboxes fewer
+    arrays per call)."""
     o_point, o_count = walls[0], walls[-1]
     any_wall = o_point.shape[1] > 0 and bool(o_count.any())  # (a scene without wall slots skips the .any())
     use_grid = n_agents >= grid_min_agents
