@@ -1,12 +1,13 @@
-"""Whole-process cost of `crowdnav evaluate --policy orca` as a user types it: 500 test episodes
-and 1 episode with numba's cache warm, and 1 episode on an empty cache (a first run on a new
-machine: every kernel compiles).
+"""Whole-process costs as a user meets them: `crowdnav evaluate --policy orca` on 500 test
+episodes and on 1 episode with numba's cache warm, and on 1 episode on an empty cache (a first run
+on a new machine: every kernel compiles); and a first `CrowdNavEnv` reset and step on an empty
+cache (what a `gym.make` user waits for once per machine).
 
-The three commands alternate, each round in the same order, so that drifts of the machine's
-speed hit all alike; the table gives min / median / max over the rounds. An empty cache is a
-fresh NUMBA_CACHE_DIR per run. With `--baseline CHECKOUT` (another clone of crowdnav, e.g. an
-older commit) every command also runs from that checkout's `src/`, alternating with this one's,
-both as `python -m crowdnav.cli.main`, and the table adds the ratio of the medians.
+The commands alternate, each round in the same order, so that drifts of the machine's speed hit
+all alike; the table gives min / median / max over the rounds. An empty cache is a fresh
+NUMBA_CACHE_DIR per run. With `--baseline CHECKOUT` (another clone of crowdnav, e.g. an older
+commit) every command also runs from that checkout's `src/`, alternating with this one's (the
+`crowdnav` command as `python -m crowdnav.cli.main`), and the table adds the ratio of the medians.
 
     python benchmarks/bench_startup.py [--repeats 5] [--baseline /tmp/base]
 """
@@ -24,20 +25,22 @@ from pathlib import Path
 
 from common import machine
 
-COMMAND = ["crowdnav", "evaluate", "--policy", "orca", "--quiet"]
-RUNS = {
-    "500 test episodes, warm cache": ([], False),
-    "1 episode, warm cache": (["--episodes", "1"], False),
-    "1 episode, empty cache": (["--episodes", "1"], True),
+EVALUATE = ["crowdnav", "evaluate", "--policy", "orca", "--quiet"]
+FIRST_STEP = "from crowdnav.envs import CrowdNavEnv; env = CrowdNavEnv(); env.reset(seed=0); env.step(0)"
+RUNS = {  # the command, and whether numba's cache starts empty
+    "`evaluate --policy orca`, 500 test episodes, warm cache": (EVALUATE, False),
+    "`evaluate --policy orca`, 1 episode, warm cache": (EVALUATE + ["--episodes", "1"], False),
+    "`evaluate --policy orca`, 1 episode, empty cache": (EVALUATE + ["--episodes", "1"], True),
+    "a first `CrowdNavEnv` reset and step, empty cache": ([sys.executable, "-c", FIRST_STEP], True),
 }
 
 
-def timed(extra: list[str], empty_cache: bool, checkout: Path | None = None) -> float:
-    """Seconds of one whole process; `checkout`: run that clone's `src/` through `python -m`."""
-    command = COMMAND + extra
+def timed(command: list[str], empty_cache: bool, checkout: Path | None = None) -> float:
+    """Seconds of one whole process; `checkout`: run that clone's `src/` (`crowdnav` through `python -m`)."""
     env = dict(os.environ)
     if checkout is not None:
-        command = [sys.executable, "-m", "crowdnav.cli.main", *command[1:]]
+        if command[0] == "crowdnav":
+            command = [sys.executable, "-m", "crowdnav.cli.main", *command[1:]]
         env["PYTHONPATH"] = str(checkout / "src")
     with tempfile.TemporaryDirectory() as cache:
         if empty_cache:
@@ -56,21 +59,21 @@ def main() -> None:
         "baseline": args.baseline.resolve(), "this checkout": Path(__file__).resolve().parents[1]}
     print(f"{machine()}, load average {os.getloadavg()[0]:.2f} before the runs")
     for checkout in checkouts.values():
-        timed([], False, checkout)  # fills the default cache
+        timed(EVALUATE, False, checkout)  # fills the default cache
     seconds = {(name, label): [] for name in RUNS for label in checkouts}
     for _ in range(args.repeats):
-        for name, (extra, empty_cache) in RUNS.items():
+        for name, (command, empty_cache) in RUNS.items():
             for label, checkout in checkouts.items():
-                seconds[name, label].append(timed(extra, empty_cache, checkout))
+                seconds[name, label].append(timed(command, empty_cache, checkout))
     print(f"load average {os.getloadavg()[0]:.2f} after the runs")
     spread = {k: f"{min(v):.2f} / {statistics.median(v):.2f} / {max(v):.2f}" for k, v in seconds.items()}
     if args.baseline is None:
-        print("| `crowdnav evaluate --policy orca` | s (min / median / max) |")
+        print("| command | s (min / median / max) |")
         print("|---|---|")
         for name in RUNS:
             print(f"| {name} | {spread[name, 'crowdnav']} |")
         return
-    print(f"| `evaluate --policy orca` | {args.baseline}, s | this checkout, s | baseline / this |")
+    print(f"| command | {args.baseline}, s | this checkout, s | baseline / this |")
     print("|---|---|---|---|")
     for name in RUNS:
         ratio = statistics.median(seconds[name, "baseline"]) / statistics.median(seconds[name, "this checkout"])
