@@ -25,7 +25,7 @@ import numpy as np
 from common import machine
 
 from crowdnav.presets import load_preset
-from crowdnav.sim.humans.orca import fill_agents
+from crowdnav.sim.humans.orca import write_agents
 from crowdnav.sim.humans.orca_kernel import BOUNDED_MIN_AGENTS, GRID_MIN_AGENTS, AgentArrays, orca_velocities
 from crowdnav.sim.simulator import CrowdSimulator
 
@@ -52,9 +52,7 @@ def crowd_phases(humans: int, square: bool) -> list[tuple[np.ndarray, ...]]:
             sim.step(np.zeros((ENVS, 2)))
             step += 1
         agents = tuple(a.copy() for a in AgentArrays().get(ENVS, humans + 1))
-        fill_agents(s.human_position, s.human_velocity, s.human_radius, s.human_v_pref, s.human_active,
-                     s.human_goal, s.robot_position, s.robot_velocity, s.robot_radius, s.robot_v_pref,
-                     s.robot_visible, running, 0.01, *agents)
+        write_agents(s, running, 0.01, agents)
         phases.append(agents)
     return phases
 

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from crowdnav.sim.humans.orca_kernel import AgentArrays, solve
-from crowdnav.sim.jit import kernel
+from crowdnav.sim.jit import helper
 from crowdnav.sim.state import WorldState
 
 
@@ -36,23 +36,39 @@ class ORCAHumans:
     def velocities(self, state: WorldState, time_step: float, running: np.ndarray) -> np.ndarray:
         p, s, o = self.params, state, state.obstacles
         agents = self._agents.get(s.num_envs, s.max_humans + 1)
-        fill_agents(s.human_position, s.human_velocity, s.human_radius, s.human_v_pref, s.human_active,
-                     s.human_goal, s.robot_position, s.robot_velocity, s.robot_radius, s.robot_v_pref,
-                     s.robot_visible, running, float(p.radius_margin), *agents)
+        write_agents(s, running, p.radius_margin, agents)
         out = solve(agents, o, p.neighbor_dist, p.max_neighbors, p.time_horizon,
                     p.time_horizon_obst, time_step)
         return out[:, :-1]
 
 
-@kernel
+def write_agents(state: WorldState, running: np.ndarray, radius_margin: float, agents: tuple[np.ndarray, ...]) -> None:
+    """`fill_agents` in NumPy into `agents` (from `AgentArrays`), for batches: the same values, and
+    one kernel less for a first run to compile (0.3 s) for about 1 µs per env-step at 50 humans."""
+    s, n = state, state.max_humans
+    position, velocity, radius, max_speed, pref, compute, observable = agents
+    position[:, :n], position[:, n] = s.human_position, s.robot_position
+    velocity[:, :n], velocity[:, n] = s.human_velocity, s.robot_velocity
+    to_goal = s.human_goal - s.human_position
+    dist = np.hypot(to_goal[..., 0], to_goal[..., 1])
+    scale = np.where(dist > s.human_v_pref, s.human_v_pref / np.maximum(dist, 1e-12), 1.0)
+    pref[:, :n], pref[:, n] = to_goal * scale[..., None], 0.0
+    radius[:, :n], radius[:, n] = s.human_radius + radius_margin, s.robot_radius + radius_margin
+    max_speed[:, :n], max_speed[:, n] = s.human_v_pref, s.robot_v_pref
+    compute[:, :n], compute[:, n] = s.human_active & running[:, None], False
+    observable[:, :n], observable[:, n] = s.human_active, s.robot_visible
+
+
+@helper
 def fill_agents(human_position, human_velocity, human_radius, human_v_pref, human_active, human_goal,
                  robot_position, robot_velocity, robot_radius, robot_v_pref, robot_visible, running,
                  radius_margin, position, velocity, radius, max_speed, pref, compute, observable):
-    """Write the kernel's agent arrays (E, N + 1, ...) in one call instead of a dozen small array
-    operations: humans first, toward their goals at most at v_pref (`preferred_velocity`), computed
-    where active and running; the robot last, never computed, observable when visible; radii
-    inflated by `radius_margin`. (The C library's hypot, which numba calls, is NumPy's too:
-    `benchmarks/check_numpy_libm.py`, `tests/test_kernel_math.py`.)"""
+    """Write ORCA's agent arrays (E, N + 1, ...), for kernels (`FusedORCAStep`'s): humans first,
+    toward their goals at most at v_pref (`preferred_velocity`), computed where active and running;
+    the robot last, never computed, observable when visible; radii inflated by `radius_margin`.
+    `write_agents` does the same in NumPy (`tests/test_fused_step.py` plays both, bit for bit; the
+    C library's hypot, which numba calls, is NumPy's too: `benchmarks/check_numpy_libm.py`,
+    `tests/test_kernel_math.py`)."""
     n_envs, n = human_position.shape[0], human_position.shape[1]
     for e in range(n_envs):
         for i in range(n):
