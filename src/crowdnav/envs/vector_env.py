@@ -219,7 +219,7 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
         observation and infos, for a caller that builds its own (`CrowdNavEnv`): the step's result
         and done (E,), the episodes that ended in it. Under SAME_STEP autoreset the ended envs
         restart only through `step`, which returns their last observation."""
-        some_ended = np.count_nonzero(self._ended) > 0  # (count_nonzero: 3x faster than .any() on few envs)
+        some_ended = np.count_nonzero(self._ended) > 0  # (count_nonzero: faster than .any() on few envs)
         running = ~self._ended if some_ended else self._everyone
         result = self.sim.step(robot_actions, running=running)
         self.last_step = result
@@ -231,7 +231,7 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
         if some_ended:
             done &= running
         if self.autoreset_mode != AutoresetMode.SAME_STEP:
-            self._ended = self._ended | done  # (rebinding: twice as fast as |= on few envs)
+            self._ended = self._ended | done  # (rebinding: faster than |= on few envs)
         return result, done
 
 
@@ -245,8 +245,8 @@ def step_infos(result: StepResult, episode_seeds: np.ndarray) -> dict[str, np.nd
 
 
 def env_info(result: StepResult, env: int, episode_seed: int) -> dict[str, Any]:
-    """`step_infos` of env `env` as Python scalars (without building the arrays; `.item(env)` is
-    four times faster than `[env].item()`)."""
+    """`step_infos` of env `env` as Python scalars (without building the arrays; `.item(env)`
+    skips the NumPy scalar that `[env].item()` builds)."""
     info: dict[str, Any] = {"outcome": outcome_name(result.outcome.item(env)), "min_gap": result.min_gap.item(env),
                             "episode_seed": episode_seed}
     for term, value in result.reward_terms.items():

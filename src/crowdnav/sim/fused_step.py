@@ -91,7 +91,7 @@ class FusedORCAStep(FusedStep):
                  humans: ORCAHumans) -> None:
         super().__init__(reward, time_step, time_limit)
         p = humans.params
-        # The kernel's constants in one array (each argument costs a call about 0.1 µs to unbox).
+        # The kernel's constants in one array (numba unboxes every argument of every call).
         self._constants = np.array([p.radius_margin, p.neighbor_dist, p.max_neighbors, p.time_horizon,
                                     p.time_horizon_obst, *self._rule_args], dtype=np.float64)
 

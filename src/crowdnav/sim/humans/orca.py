@@ -44,7 +44,7 @@ class ORCAHumans:
 
 def write_agents(state: WorldState, running: np.ndarray, radius_margin: float, agents: tuple[np.ndarray, ...]) -> None:
     """`fill_agents` in NumPy into `agents` (from `AgentArrays`), for batches: the same values, and
-    one kernel less for a first run to compile (0.3 s) for about 1 µs per env-step at 50 humans."""
+    one kernel less for a first run to compile (0.3 s) for under 1 µs per env-step at 50 humans."""
     s, n = state, state.max_humans
     position, velocity, radius, max_speed, pref, compute, observable = agents
     position[:, :n], position[:, n] = s.human_position, s.robot_position
