@@ -113,7 +113,7 @@ class DefaultObservation:
 
 class OneCallObservation(DefaultObservation):
     """DefaultObservation's fields written by one kernel (`_fill_layout`) instead of ten NumPy calls,
-    which bound a lone env's observation. Compiling the kernel costs a first run about 0.3 s, so
+    which bound a lone env's observation. Compiling the kernel costs a first run about 0.4 s, so
     only `CrowdNavEnv` builds its observations so (`tests/test_envs.py` asserts them equal)."""
 
     def layout(self, s: WorldState) -> dict[str, np.ndarray]:
