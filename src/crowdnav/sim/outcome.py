@@ -27,9 +27,7 @@ _KINDS: list[OutcomeKind] = []
 MAX_OUTCOMES = 127  # codes are int8
 # Lookup arrays indexed by code, rebuilt on registration (the env reads them every step).
 _NAMES = np.array([], dtype=str)
-_TERMINATES = np.array([], dtype=bool)
-_TRUNCATES = np.array([], dtype=bool)
-_ENDS = np.zeros((2, 0), dtype=bool)  # the two above, stacked for kernels
+_ENDS = np.zeros((2, 0), dtype=bool)  # per code: terminates (ends, not by the clock), truncates
 
 
 def register_outcome(name: str, *, ends_episode: bool = True, success: bool = False, truncation: bool = False) -> int:
@@ -42,11 +40,9 @@ def register_outcome(name: str, *, ends_episode: bool = True, success: bool = Fa
     if len(_KINDS) >= MAX_OUTCOMES:
         raise ValueError(f"at most {MAX_OUTCOMES} outcomes can be registered")
     _KINDS.append(OutcomeKind(len(_KINDS), name, ends_episode, success, truncation))
-    global _NAMES, _TERMINATES, _TRUNCATES, _ENDS
+    global _NAMES, _ENDS
     _NAMES = np.array([k.name for k in _KINDS])
-    _TERMINATES = np.array([k.ends_episode and not k.truncation for k in _KINDS])
-    _TRUNCATES = np.array([k.truncation for k in _KINDS])
-    _ENDS = np.stack([_TERMINATES, _TRUNCATES])
+    _ENDS = np.array([[k.ends_episode and not k.truncation for k in _KINDS], [k.truncation for k in _KINDS]])
     return len(_KINDS) - 1
 
 
@@ -79,10 +75,9 @@ def outcome_names(codes: np.ndarray) -> np.ndarray:
 
 def episode_end(codes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(terminated, truncated) boolean arrays for an array of outcome codes."""
-    return _TERMINATES[codes], _TRUNCATES[codes]
+    return _ENDS[0][codes], _ENDS[1][codes]
 
 
 def end_table() -> np.ndarray:
     """`episode_end`'s lookup for kernels: (2, codes) whether each code terminates, truncates."""
     return _ENDS
-
