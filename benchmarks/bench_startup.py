@@ -1,7 +1,8 @@
 """Whole-process costs as a user meets them: `crowdnav evaluate --policy orca` on 500 test
 episodes and on 1 episode with numba's cache warm, and on 1 episode on an empty cache (a first run
-on a new machine: every kernel compiles); and a first `CrowdNavEnv` reset and step on an empty
-cache (what a `gym.make` user waits for once per machine).
+on a new machine: every kernel compiles, the policy's in a forked child, `crowdnav.sim.compile_ahead`),
+also with that child turned off (CROWDNAV_COMPILE_AHEAD=0); and a first `CrowdNavEnv` reset and
+step on an empty cache (what a `gym.make` user waits for once per machine).
 
 The commands alternate, each round in the same order, so that drifts of the machine's speed hit
 all alike; the table gives min / median / max over the rounds. An empty cache is a fresh
@@ -27,17 +28,19 @@ from common import machine
 
 EVALUATE = ["crowdnav", "evaluate", "--policy", "orca", "--quiet"]
 FIRST_STEP = "from crowdnav.envs import CrowdNavEnv; env = CrowdNavEnv(); env.reset(seed=0); env.step(0)"
-RUNS = {  # the command, and whether numba's cache starts empty
-    "`evaluate --policy orca`, 500 test episodes, warm cache": (EVALUATE, False),
-    "`evaluate --policy orca`, 1 episode, warm cache": (EVALUATE + ["--episodes", "1"], False),
-    "`evaluate --policy orca`, 1 episode, empty cache": (EVALUATE + ["--episodes", "1"], True),
-    "a first `CrowdNavEnv` reset and step, empty cache": ([sys.executable, "-c", FIRST_STEP], True),
+SERIAL = {"CROWDNAV_COMPILE_AHEAD": "0"}  # no forked child compiling the policy's kernels
+RUNS = {  # the command, whether numba's cache starts empty, and its environment variables
+    "`evaluate --policy orca`, 500 test episodes, warm cache": (EVALUATE, False, {}),
+    "`evaluate --policy orca`, 1 episode, warm cache": (EVALUATE + ["--episodes", "1"], False, {}),
+    "`evaluate --policy orca`, 1 episode, empty cache": (EVALUATE + ["--episodes", "1"], True, {}),
+    "the same, CROWDNAV_COMPILE_AHEAD=0 (all compiles in one process)": (EVALUATE + ["--episodes", "1"], True, SERIAL),
+    "a first `CrowdNavEnv` reset and step, empty cache": ([sys.executable, "-c", FIRST_STEP], True, {}),
 }
 
 
-def timed(command: list[str], empty_cache: bool, checkout: Path | None = None) -> float:
+def timed(command: list[str], empty_cache: bool, variables: dict[str, str], checkout: Path | None = None) -> float:
     """Seconds of one whole process; `checkout`: run that clone's `src/` (`crowdnav` through `python -m`)."""
-    env = dict(os.environ)
+    env = {**os.environ, **variables}
     if checkout is not None:
         if command[0] == "crowdnav":
             command = [sys.executable, "-m", "crowdnav.cli.main", *command[1:]]
@@ -59,12 +62,12 @@ def main() -> None:
         "baseline": args.baseline.resolve(), "this checkout": Path(__file__).resolve().parents[1]}
     print(f"{machine()}, load average {os.getloadavg()[0]:.2f} before the runs")
     for checkout in checkouts.values():
-        timed(EVALUATE, False, checkout)  # fills the default cache
+        timed(EVALUATE, False, {}, checkout)  # fills the default cache
     seconds = {(name, label): [] for name in RUNS for label in checkouts}
     for _ in range(args.repeats):
-        for name, (command, empty_cache) in RUNS.items():
+        for name, (command, empty_cache, variables) in RUNS.items():
             for label, checkout in checkouts.items():
-                seconds[name, label].append(timed(command, empty_cache, checkout))
+                seconds[name, label].append(timed(command, empty_cache, variables, checkout))
     print(f"load average {os.getloadavg()[0]:.2f} after the runs")
     spread = {k: f"{min(v):.2f} / {statistics.median(v):.2f} / {max(v):.2f}" for k, v in seconds.items()}
     if args.baseline is None:

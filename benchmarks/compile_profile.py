@@ -1,6 +1,9 @@
 """What a first run compiles, and for how long: `crowdnav evaluate --policy orca --episodes 1` on
 an empty numba cache, with numba's compile events timed per function (nested: a kernel's time
-includes the helpers it compiles).
+includes the helpers it compiles). These are the main process's compiles: the command line has a
+forked child compile the policy's kernels meanwhile (`crowdnav.sim.compile_ahead`), which this
+process then loads from the cache; `CROWDNAV_COMPILE_AHEAD=0 python benchmarks/compile_profile.py`
+profiles every compile in one process.
 
     python benchmarks/compile_profile.py
 """

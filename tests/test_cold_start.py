@@ -1,4 +1,5 @@
-"""What a first run compiles: each kernel once, and nothing for walls or large crowds it lacks.
+"""What a first run compiles: each kernel once, nothing for walls or large crowds it lacks, and on
+the command line the policy's kernels in a forked child (`crowdnav.sim.compile_ahead`).
 
 Every extra numba specialisation (a literal argument, a branch for walls) costs a first run on a
 new machine about a second; these checks keep the default evaluation's compile small.
@@ -9,26 +10,55 @@ import os
 import subprocess
 import sys
 
+import pytest
+
 SCRIPT = """
 import json, sys
+from numba.core import event
 from numba.core.registry import CPUDispatcher
 from crowdnav.cli.main import main
+compiled_here = []  # what this process compiled (not what it loaded from the cache)
+class Compiles(event.Listener):
+    def on_start(self, ev): pass
+    def on_end(self, ev): compiled_here.append(ev.data["dispatcher"].py_func.__qualname__)
+event.register("numba:compile", Compiles())
 main(["evaluate", "--policy", "orca", "--episodes", "3", "--out", sys.argv[1], "-q"])
-compiled = {f"{name}.{attr}": len(d.signatures) for name, module in list(sys.modules.items())
-            if name.startswith("crowdnav") for attr, d in vars(module).items()
-            if isinstance(d, CPUDispatcher) and d.__module__ == name and d.signatures}
-print(json.dumps(compiled))
+signatures = {f"{name}.{attr}": len(d.signatures) for name, module in list(sys.modules.items())
+              if name.startswith("crowdnav") for attr, d in vars(module).items()
+              if isinstance(d, CPUDispatcher) and d.__module__ == name and d.signatures}
+print(json.dumps({"signatures": signatures, "compiled_here": compiled_here}))
 """
 
 
-def test_a_default_evaluation_compiles_each_kernel_once_and_no_code_for_walls_or_large_crowds(tmp_path):
-    # An empty cache: kernels loaded from a cache do not compile (nor list) their helpers.
-    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba_cache")}
-    out = subprocess.run([sys.executable, "-c", SCRIPT, str(tmp_path / "run")], capture_output=True, text=True,
-                         check=True, env=env).stdout
-    compiled = json.loads(out.strip().splitlines()[-1])
+@pytest.fixture(scope="module")
+def first_runs(tmp_path_factory):
+    """The script on an empty numba cache, compiling ahead in a child (the default) and not."""
+    runs = {}
+    for ahead in ("1", "0"):
+        tmp = tmp_path_factory.mktemp(f"ahead{ahead}")
+        env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp / "numba_cache"), "CROWDNAV_COMPILE_AHEAD": ahead}
+        out = subprocess.run([sys.executable, "-c", SCRIPT, str(tmp / "run")], capture_output=True, text=True,
+                             check=True, env=env).stdout
+        runs[ahead == "1"] = json.loads(out.strip().splitlines()[-1]), (tmp / "run" / "summary.json").read_text()
+    return runs
+
+
+def test_a_default_evaluation_compiles_each_kernel_once_and_no_code_for_walls_or_large_crowds(first_runs):
+    # Compiling everything here (kernels loaded from a cache do not compile, nor list, their helpers).
+    compiled = first_runs[False][0]["signatures"]
     assert "crowdnav.sim.humans.orca_kernel._linear_program2" in compiled  # helpers were compiled here
     assert {k: v for k, v in compiled.items() if v != 1} == {}
     kernel = "crowdnav.sim.humans.orca_kernel."
     unused = ("_obstacle_lines", "_grid_neighbors", "_build_grid", "_scan_neighbors")  # walls, large crowds
     assert not {k for k in compiled if k in {kernel + name for name in unused}}
+
+
+def test_a_first_command_line_run_leaves_the_robots_orca_to_a_forked_child_and_plays_the_same(first_runs):
+    (ahead, ahead_summary), (alone, alone_summary) = first_runs[True], first_runs[False]
+    robot = {"orca_kernel", "_fill_agents", "_linear_program2"}  # the ORCA robot's decision
+    assert robot <= set(alone["compiled_here"])
+    assert "fused_kernel" in ahead["compiled_here"] and "sample_circle_crossings" in ahead["compiled_here"]
+    assert not robot & set(ahead["compiled_here"])  # loaded from what the child wrote to the cache
+    assert ahead["signatures"].keys() >= {"crowdnav.sim.humans.orca_kernel.orca_kernel",
+                                          "crowdnav.policies.orca_robot._fill_agents"}
+    assert ahead_summary == alone_summary

@@ -318,10 +318,13 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    from crowdnav.sim import compile_ahead
+
     args = build_parser().parse_args(argv)
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING, format="%(levelname)s %(message)s")
     try:
-        return args.func(args)
+        with compile_ahead.allowed():  # a first run on a new machine compiles on two cores
+            return args.func(args)
     except OSError as err:  # an unwritable or vanished path met while working: a message, not a traceback
         return _fail(f"{err.filename or 'file'}: {err.strerror}" if err.strerror else str(err))
 

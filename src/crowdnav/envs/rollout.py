@@ -23,7 +23,9 @@ from tqdm.auto import tqdm
 
 from crowdnav.envs.observation import ObservationBuilder
 from crowdnav.envs.vector_env import CrowdNavVectorEnv
+from crowdnav.sim.compile_ahead import in_child
 from crowdnav.sim.config import SimConfig
+from crowdnav.sim.fused_step import fused_kernel
 from crowdnav.sim.groups import reduced_entry
 from crowdnav.sim.outcome import TIMEOUT, outcome_kind
 from crowdnav.sim.record import EpisodeRecord
@@ -72,7 +74,12 @@ def run_batch(env: CrowdNavVectorEnv, policy: Actor, seeds: Sequence[int], max_s
               record_decisions: bool = False) -> list[EpisodeRecord]:
     """Play len(seeds) == env.num_envs episodes to their end (or max_steps) and record them (with
     the policy's decisions if `record_decisions` and it offers `decide`)."""
+    # A first run: the policy's kernels compile in a forked child while this process compiles the env's.
+    child = in_child(lambda: policy.act(env.observe()), first_run_sign=fused_kernel)
     obs, _ = env.reset(options={"episode_seeds": list(seeds)})
+    if child is not None:
+        env.sim.compile_step()
+        child.wait()
     s = env.state
     num_envs = env.num_envs
     running = np.ones(num_envs, dtype=bool)

@@ -14,13 +14,14 @@ Because the humans decide before the robot acts, their next velocities are known
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass
 from typing import NamedTuple, Sequence
 
 import numpy as np
 
 from crowdnav.sim.config import SimConfig
-from crowdnav.sim.fused_step import NONFINITE_ACTION, FusedORCAStep, fused_step_for
+from crowdnav.sim.fused_step import NONFINITE_ACTION, FusedORCAStep, FusedStep, fused_step_for
 from crowdnav.sim.humans import HUMAN_MODELS, HumanModel
 from crowdnav.sim.kinematics import KINEMATICS, Kinematics
 from crowdnav.sim.outcome import episode_end
@@ -128,6 +129,16 @@ class CrowdSimulator:
         if walled:
             rebuild_obstacles(self.state, walled)
         self._stale[env_ids] = True
+
+    def compile_step(self) -> None:
+        """Compile the default components' step kernel now, by stepping a copy of the state with
+        the robot and the humans standing still: nothing of this simulator changes, and the human
+        model's kernels are left to compile where they are first used (`crowdnav.sim.compile_ahead`
+        has another process compile those meanwhile). Other components compile nothing here."""
+        if type(self._fused) is FusedStep:
+            still = np.zeros((self.num_envs, 2))
+            state = copy.deepcopy(self.state)
+            self._fused(state, still, np.zeros_like(state.human_velocity), np.ones(self.num_envs, dtype=bool))
 
     def forget_planned(self) -> None:
         """The humans' next velocities are planned afresh (after the state was changed from outside)."""
