@@ -24,7 +24,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from common import machine
+from common import host_speed, machine
 
 EVALUATE = ["crowdnav", "evaluate", "--policy", "orca", "--quiet"]
 FIRST_STEP = "from crowdnav.envs import CrowdNavEnv; env = CrowdNavEnv(); env.reset(seed=0); env.step(0)"
@@ -60,7 +60,7 @@ def main() -> None:
     args = parser.parse_args()
     checkouts = {"crowdnav": None} if args.baseline is None else {
         "baseline": args.baseline.resolve(), "this checkout": Path(__file__).resolve().parents[1]}
-    print(f"{machine()}, load average {os.getloadavg()[0]:.2f} before the runs")
+    print(f"{machine()}, load average {os.getloadavg()[0]:.2f}, {host_speed()} before the runs")
     for checkout in checkouts.values():
         timed(EVALUATE, False, {}, checkout)  # fills the default cache
     seconds = {(name, label): [] for name in RUNS for label in checkouts}
@@ -68,7 +68,7 @@ def main() -> None:
         for name, (command, empty_cache, variables) in RUNS.items():
             for label, checkout in checkouts.items():
                 seconds[name, label].append(timed(command, empty_cache, variables, checkout))
-    print(f"load average {os.getloadavg()[0]:.2f} after the runs")
+    print(f"load average {os.getloadavg()[0]:.2f}, {host_speed()} after the runs")
     spread = {k: f"{min(v):.2f} / {statistics.median(v):.2f} / {max(v):.2f}" for k, v in seconds.items()}
     if args.baseline is None:
         print("| command | s (min / median / max) |")

@@ -18,7 +18,7 @@ import time
 
 import numpy as np
 
-from common import machine
+from common import host_speed, machine
 from crowdnav.envs import CrowdNavEnv, CrowdNavVectorEnv
 
 SETTINGS = {5: {"scenario.num_humans": 5}, 50: {"scenario.num_humans": 50, "scenario.circle_radius": 20.0}}
@@ -70,7 +70,7 @@ def main() -> None:
     parser.add_argument("--chunks", type=int, default=30)
     parser.add_argument("--envs", type=int, default=1024)
     args = parser.parse_args()
-    print(f"{machine()}, load average {os.getloadavg()[0]:.2f} before the runs")
+    print(f"{machine()}, load average {os.getloadavg()[0]:.2f}, {host_speed()} before the runs")
     print("| env | humans | envs | reset path | µs per env-step (min / median / max) | per-env path / batched |")
     print("|---|---|---|---|---|---|")
     for humans in SETTINGS:

@@ -33,7 +33,28 @@ def best_time(run: Callable[[], object], repeats: int = 7, min_seconds: float = 
 def machine() -> str:
     import os
 
-    return f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, numpy {np.__version__}"
+    return (f"{platform.processor() or platform.machine()} ({vector_isa()}), {os.cpu_count()} cores, "
+            f"Python {platform.python_version()}, numpy {np.__version__}")
+
+
+def vector_isa() -> str:
+    """The widest x86 vector extension the CPU has (hosts of one VM kind differ, and so do speeds)."""
+    try:
+        flags = next(line for line in open("/proc/cpuinfo") if line.startswith("flags")).split()
+    except (OSError, StopIteration):
+        return "unknown ISA"
+    return next((name for flag, name in (("avx512f", "AVX-512"), ("avx2", "AVX2")) if flag in flags), "no AVX2")
+
+
+def host_speed() -> str:
+    """The VM's speed of the moment: a fixed pure-Python loop, median of 5 (a shared host drifts by 2x)."""
+    times = []
+    for _ in range(5):
+        start, total = time.perf_counter(), 0
+        for i in range(1_000_000):
+            total += i * i
+        times.append(time.perf_counter() - start)
+    return f"reference loop {1e3 * sorted(times)[2]:.0f} ms"
 
 
 def print_table(title: str, header: list[str], rows: list[list[str]]) -> None:
