@@ -3,7 +3,9 @@ child may and may not do. `tests/test_cold_start.py` checks a real first run end
 
 from __future__ import annotations
 
+import os
 import sys
+import time
 from dataclasses import fields
 
 import numpy as np
@@ -48,6 +50,23 @@ def test_the_child_works_on_a_copy_its_files_reach_the_parent_and_its_errors_do_
         assert (tmp_path / "compiled").read_text() == "by the child"
         assert touched == []  # the parent's objects are its own
         assert compile_ahead.in_child(work, first_run_sign=_never_called) is None  # once per process
+
+
+def test_a_child_past_the_wait_limit_is_killed_and_the_parent_goes_on(tmp_path, may_fork, monkeypatch):
+    monkeypatch.setattr(compile_ahead, "WAIT_LIMIT_S", 0.2)
+
+    def work():
+        time.sleep(30)
+        (tmp_path / "finished").write_text("too late")
+
+    with compile_ahead.allowed():
+        child = compile_ahead.in_child(work, first_run_sign=_never_called)
+        start = time.monotonic()
+        child.wait()
+    assert time.monotonic() - start < 5
+    with pytest.raises(ChildProcessError):  # reaped: no child left behind
+        os.waitpid(child.pid, 0)
+    assert not (tmp_path / "finished").exists()
 
 
 def test_no_fork_outside_the_command_line_when_turned_off_after_a_first_run_or_with_torch(monkeypatch, may_fork):
