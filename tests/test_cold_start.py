@@ -12,6 +12,8 @@ import sys
 
 import pytest
 
+pytestmark = pytest.mark.xdist_group("test_cold_start")  # one worker builds the module's fixtures once
+
 SCRIPT = """
 import json, sys
 from numba.core import event

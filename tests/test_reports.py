@@ -16,6 +16,8 @@ from crowdnav.evaluation.runs import load_evaluation
 from crowdnav.sim.record import load_record, save_record
 from crowdnav.viz.viewer import encode_episode
 
+pytestmark = pytest.mark.xdist_group("test_reports")  # one worker builds the module's fixtures once
+
 
 @pytest.fixture(scope="module")
 def orca_run(tmp_path_factory):

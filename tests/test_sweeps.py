@@ -22,6 +22,8 @@ from crowdnav.cli.main import main
 from crowdnav.sweeps import load_spec, run_sweep
 from crowdnav.sweeps.cell import RESULT_FILE, RUNNING_FILE
 
+pytestmark = pytest.mark.xdist_group("test_sweeps")  # one worker builds the module's fixtures once
+
 SPEC = {"policy": "cadrl", "train": {"preset": "smoke"}, "evaluate": {"preset": "crowdnav", "episodes": 10},
         "grid": {"seed": [0, 1], "env.scenario.num_humans": [2, 3]}}  # 2 cells x 2 seeds
 

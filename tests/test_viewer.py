@@ -14,6 +14,8 @@ from crowdnav.cli.main import main
 from crowdnav.evaluation.runs import load_evaluation
 from crowdnav.sim.record import load_record
 
+pytestmark = pytest.mark.xdist_group("test_viewer")  # one worker builds the module's fixtures once
+
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
