@@ -1,8 +1,9 @@
 """Whole-process costs as a user meets them: `crowdnav evaluate --policy orca` on 500 test
 episodes and on 1 episode with numba's cache warm, and on 1 episode on an empty cache (a first run
 on a new machine: every kernel compiles, the policy's in a forked child, `crowdnav.sim.compile_ahead`),
-also with that child turned off (CROWDNAV_COMPILE_AHEAD=0); and a first `CrowdNavEnv` reset and
-step on an empty cache (what a `gym.make` user waits for once per machine).
+also with that child turned off (CROWDNAV_COMPILE_AHEAD=0), and the same two with walls (`--preset
+corridor`: ORCA compiles its walls code); and a first `CrowdNavEnv` reset and step on an empty
+cache (what a `gym.make` user waits for once per machine).
 
 The commands alternate, each round in the same order, so that drifts of the machine's speed hit
 all alike; the table gives min / median / max over the rounds. An empty cache is a fresh
@@ -27,6 +28,7 @@ from pathlib import Path
 from common import host_speed, machine
 
 EVALUATE = ["crowdnav", "evaluate", "--policy", "orca", "--quiet"]
+CORRIDOR = EVALUATE + ["--preset", "corridor", "--episodes", "1"]
 FIRST_STEP = "from crowdnav.envs import CrowdNavEnv; env = CrowdNavEnv(); env.reset(seed=0); env.step(0)"
 SERIAL = {"CROWDNAV_COMPILE_AHEAD": "0"}  # no forked child compiling the policy's kernels
 RUNS = {  # the command, whether numba's cache starts empty, and its environment variables
@@ -34,6 +36,8 @@ RUNS = {  # the command, whether numba's cache starts empty, and its environment
     "`evaluate --policy orca`, 1 episode, warm cache": (EVALUATE + ["--episodes", "1"], False, {}),
     "`evaluate --policy orca`, 1 episode, empty cache": (EVALUATE + ["--episodes", "1"], True, {}),
     "the same, CROWDNAV_COMPILE_AHEAD=0 (all compiles in one process)": (EVALUATE + ["--episodes", "1"], True, SERIAL),
+    "`evaluate --policy orca --preset corridor` (walls), 1 episode, empty cache": (CORRIDOR, True, {}),
+    "the same, CROWDNAV_COMPILE_AHEAD=0": (CORRIDOR, True, SERIAL),
     "a first `CrowdNavEnv` reset and step, empty cache": ([sys.executable, "-c", FIRST_STEP], True, {}),
 }
 

@@ -24,7 +24,7 @@ class Compiles(event.Listener):
     def on_start(self, ev): pass
     def on_end(self, ev): compiled_here.append(ev.data["dispatcher"].py_func.__qualname__)
 event.register("numba:compile", Compiles())
-main(["evaluate", "--policy", "orca", "--episodes", "3", "--out", sys.argv[1], "-q"])
+main(["evaluate", "--policy", "orca", "--episodes", "3", "--out", sys.argv[1], "-q", *sys.argv[2:]])
 signatures = {f"{name}.{attr}": len(d.signatures) for name, module in list(sys.modules.items())
               if name.startswith("crowdnav") for attr, d in vars(module).items()
               if isinstance(d, CPUDispatcher) and d.__module__ == name and d.signatures}
@@ -32,17 +32,18 @@ print(json.dumps({"signatures": signatures, "compiled_here": compiled_here}))
 """
 
 
+def first_run(tmp, ahead: bool, *args: str) -> tuple[dict, str]:
+    """The script on an empty numba cache, compiling ahead in a child or not: (its report, summary.json)."""
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp / "numba_cache"), "CROWDNAV_COMPILE_AHEAD": str(int(ahead))}
+    out = subprocess.run([sys.executable, "-c", SCRIPT, str(tmp / "run"), *args], capture_output=True, text=True,
+                         check=True, env=env).stdout
+    return json.loads(out.strip().splitlines()[-1]), (tmp / "run" / "summary.json").read_text()
+
+
 @pytest.fixture(scope="module")
 def first_runs(tmp_path_factory):
-    """The script on an empty numba cache, compiling ahead in a child (the default) and not."""
-    runs = {}
-    for ahead in ("1", "0"):
-        tmp = tmp_path_factory.mktemp(f"ahead{ahead}")
-        env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp / "numba_cache"), "CROWDNAV_COMPILE_AHEAD": ahead}
-        out = subprocess.run([sys.executable, "-c", SCRIPT, str(tmp / "run")], capture_output=True, text=True,
-                             check=True, env=env).stdout
-        runs[ahead == "1"] = json.loads(out.strip().splitlines()[-1]), (tmp / "run" / "summary.json").read_text()
-    return runs
+    """The default evaluation's first run, compiling ahead in a child (the default) and not."""
+    return {ahead: first_run(tmp_path_factory.mktemp(f"ahead{ahead}"), ahead) for ahead in (True, False)}
 
 
 def test_a_default_evaluation_compiles_each_kernel_once_and_no_code_for_walls_or_large_crowds(first_runs):
@@ -64,3 +65,9 @@ def test_a_first_command_line_run_leaves_the_robots_orca_to_a_forked_child_and_p
     assert ahead["signatures"].keys() >= {"crowdnav.sim.humans.orca_kernel.orca_kernel",
                                           "crowdnav.policies.orca_robot._fill_agents"}
     assert ahead_summary == alone_summary
+
+
+def test_with_walls_the_child_compiles_the_robots_orca_for_walls(tmp_path):
+    report, _ = first_run(tmp_path, True, "--preset", "corridor")
+    assert "fused_kernel" in report["compiled_here"]
+    assert not {"orca_kernel", "_obstacle_lines", "_fill_agents"} & set(report["compiled_here"])

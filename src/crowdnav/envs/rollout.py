@@ -70,12 +70,21 @@ def rollout_env(config: SimConfig, num_envs: int, policy: Actor, components: Com
                              autoreset_mode=AutoresetMode.DISABLED)
 
 
+def compile_policy(env: CrowdNavVectorEnv, policy: Actor, seeds: Sequence[int]) -> None:
+    """One throwaway decision, so that the policy's kernels compile (a forked child's work): on the
+    scene before a reset, so that they compile while the parent's reset compiles the sampler, or,
+    where walls choose ORCA's code, on the first episodes' scenes."""
+    if env.sim.scenario.max_walls:
+        env.reset(options={"episode_seeds": list(seeds)})
+    policy.act(env.observe())
+
+
 def run_batch(env: CrowdNavVectorEnv, policy: Actor, seeds: Sequence[int], max_steps: int,
               record_decisions: bool = False) -> list[EpisodeRecord]:
     """Play len(seeds) == env.num_envs episodes to their end (or max_steps) and record them (with
     the policy's decisions if `record_decisions` and it offers `decide`)."""
     # A first run: the policy's kernels compile in a forked child while this process compiles the env's.
-    child = in_child(lambda: policy.act(env.observe()), first_run_sign=fused_kernel)
+    child = in_child(lambda: compile_policy(env, policy, seeds), first_run_sign=fused_kernel)
     obs, _ = env.reset(options={"episode_seeds": list(seeds)})
     if child is not None:
         env.sim.compile_step()
