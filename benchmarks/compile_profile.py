@@ -3,9 +3,10 @@ an empty numba cache, with numba's compile events timed per function (nested: a 
 includes the helpers it compiles). These are the main process's compiles: the command line has a
 forked child compile the policy's kernels meanwhile (`crowdnav.sim.compile_ahead`), which this
 process then loads from the cache; `CROWDNAV_COMPILE_AHEAD=0 python benchmarks/compile_profile.py`
-profiles every compile in one process.
+profiles every compile in one process. Further arguments go to `evaluate` (`--preset corridor`:
+walls).
 
-    python benchmarks/compile_profile.py
+    python benchmarks/compile_profile.py [EVALUATE ARGUMENTS]
 """
 
 from __future__ import annotations
@@ -44,7 +45,8 @@ def main() -> None:
     event.register("numba:compile", listener)
     start = time.perf_counter()
     with tempfile.TemporaryDirectory() as out:
-        crowdnav_main(["evaluate", "--policy", "orca", "--episodes", "1", "--quiet", "--out", os.path.join(out, "run")])
+        crowdnav_main(["evaluate", "--policy", "orca", "--episodes", "1", "--quiet", "--out", os.path.join(out, "run"),
+                       *sys.argv[1:]])
     print(f"\nin-process total {time.perf_counter() - start:.2f} s; compiles (s, nested):", file=sys.stderr)
     for name, values in sorted(listener.seconds.items(), key=lambda kv: -sum(kv[1]))[:15]:
         print(f"  {name:<40} {len(values)} x {sum(values):.2f}", file=sys.stderr)
