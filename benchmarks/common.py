@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import platform
+import statistics
+import subprocess
+import sys
 import time
 from typing import Callable
 
@@ -46,15 +49,25 @@ def vector_isa() -> str:
     return next((name for flag, name in (("avx512f", "AVX-512"), ("avx2", "AVX2")) if flag in flags), "no AVX2")
 
 
+DEPENDENCIES = "import numpy, numba, gymnasium, pydantic"  # what a crowdnav process imports besides itself
+
+
 def host_speed() -> str:
-    """The VM's speed of the moment: a fixed pure-Python loop, median of 5 (a shared host drifts by 2x)."""
-    times = []
+    """The VM's speed of the moment, by two fixed references (a shared host drifts by 2x, and its
+    CPU-bound and memory-bound speeds drift apart): a pure-Python loop (median of 5) and a fresh
+    interpreter importing crowdnav's dependencies (median of 3), the fixed cost of a warm run."""
+    loops = []
     for _ in range(5):
         start, total = time.perf_counter(), 0
         for i in range(1_000_000):
             total += i * i
-        times.append(time.perf_counter() - start)
-    return f"reference loop {1e3 * sorted(times)[2]:.0f} ms"
+        loops.append(time.perf_counter() - start)
+    imports = []
+    for _ in range(3):
+        start = time.perf_counter()
+        subprocess.run([sys.executable, "-c", DEPENDENCIES], check=True)
+        imports.append(time.perf_counter() - start)
+    return f"reference loop {1e3 * statistics.median(loops):.0f} ms, reference import {1e3 * statistics.median(imports):.0f} ms"
 
 
 def print_table(title: str, header: list[str], rows: list[list[str]]) -> None:
