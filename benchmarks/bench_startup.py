@@ -6,7 +6,9 @@ corridor`: ORCA compiles its walls code); and a first `CrowdNavEnv` reset and st
 cache (what a `gym.make` user waits for once per machine).
 
 The commands alternate, each round in the same order, so that drifts of the machine's speed hit
-all alike; the table gives min / median / max over the rounds. An empty cache is a fresh
+all alike; the table gives min / median / max over the rounds, and each command's CPU seconds
+(its processes together: above the wall time where two cores compiled) and the blocks it read
+from disk (0: the files came from the page cache, so a slow run was the CPU's). An empty cache is a fresh
 NUMBA_CACHE_DIR per run. With `--baseline CHECKOUT` (another clone of crowdnav, e.g. an older
 commit) every command also runs from that checkout's `src/`, alternating with this one's (the
 `crowdnav` command as `python -m crowdnav.cli.main`), and the table adds the ratio of the medians.
@@ -18,12 +20,14 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
 import statistics
 import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import NamedTuple
 
 from common import host_speed, machine
 
@@ -42,8 +46,14 @@ RUNS = {  # the command, whether numba's cache starts empty, and its environment
 }
 
 
-def timed(command: list[str], empty_cache: bool, variables: dict[str, str], checkout: Path | None = None) -> float:
-    """Seconds of one whole process; `checkout`: run that clone's `src/` (`crowdnav` through `python -m`)."""
+class Run(NamedTuple):
+    seconds: float  # wall clock
+    cpu: float  # user + system seconds of the process and the children it waited for
+    blocks_read: int  # from disk (0: everything came from the page cache)
+
+
+def timed(command: list[str], empty_cache: bool, variables: dict[str, str], checkout: Path | None = None) -> Run:
+    """One whole process; `checkout`: run that clone's `src/` (`crowdnav` through `python -m`)."""
     env = {**os.environ, **variables}
     if checkout is not None:
         if command[0] == "crowdnav":
@@ -52,9 +62,11 @@ def timed(command: list[str], empty_cache: bool, variables: dict[str, str], chec
     with tempfile.TemporaryDirectory() as cache:
         if empty_cache:
             env["NUMBA_CACHE_DIR"] = cache
-        start = time.perf_counter()
+        before, start = resource.getrusage(resource.RUSAGE_CHILDREN), time.perf_counter()
         subprocess.run(command, check=True, stdout=subprocess.DEVNULL, env=env)
-        return time.perf_counter() - start
+        seconds, after = time.perf_counter() - start, resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime
+    return Run(seconds, cpu, after.ru_inblock - before.ru_inblock)
 
 
 def main() -> None:
@@ -67,18 +79,21 @@ def main() -> None:
     print(f"{machine()}, load average {os.getloadavg()[0]:.2f}, {host_speed()} before the runs")
     for checkout in checkouts.values():
         timed(EVALUATE, False, {}, checkout)  # fills the default cache
-    seconds = {(name, label): [] for name in RUNS for label in checkouts}
+    runs: dict[tuple[str, str], list[Run]] = {(name, label): [] for name in RUNS for label in checkouts}
     for _ in range(args.repeats):
         for name, (command, empty_cache, variables) in RUNS.items():
             for label, checkout in checkouts.items():
-                seconds[name, label].append(timed(command, empty_cache, variables, checkout))
+                runs[name, label].append(timed(command, empty_cache, variables, checkout))
     print(f"load average {os.getloadavg()[0]:.2f}, {host_speed()} after the runs")
+    seconds = {k: [run.seconds for run in v] for k, v in runs.items()}
     spread = {k: f"{min(v):.2f} / {statistics.median(v):.2f} / {max(v):.2f}" for k, v in seconds.items()}
     if args.baseline is None:
-        print("| command | s (min / median / max) |")
-        print("|---|---|")
+        print("| command | s (min / median / max) | CPU s, median | blocks read, max |")
+        print("|---|---|---|---|")
         for name in RUNS:
-            print(f"| {name} | {spread[name, 'crowdnav']} |")
+            cpu = statistics.median(run.cpu for run in runs[name, "crowdnav"])
+            blocks = max(run.blocks_read for run in runs[name, "crowdnav"])
+            print(f"| {name} | {spread[name, 'crowdnav']} | {cpu:.2f} | {blocks} |")
         return
     print(f"| command | {args.baseline}, s | this checkout, s | baseline / this |")
     print("|---|---|---|---|")
