@@ -8,8 +8,8 @@ cache (what a `gym.make` user waits for once per machine).
 The commands alternate, each round in the same order, so that drifts of the machine's speed hit
 all alike; the table gives min / median / max over the rounds, and each command's CPU seconds
 (its processes together: above the wall time where two cores compiled) and the blocks it read
-from disk (0: the files came from the page cache, so a slow run was the CPU's). An empty cache is a fresh
-NUMBA_CACHE_DIR per run. With `--baseline CHECKOUT` (another clone of crowdnav, e.g. an older
+from disk (0: the files came from the page cache, so a slow run was the CPU's). An empty cache
+is a fresh NUMBA_CACHE_DIR per run. With `--baseline CHECKOUT` (another clone of crowdnav, e.g. an older
 commit) every command also runs from that checkout's `src/`, alternating with this one's (the
 `crowdnav` command as `python -m crowdnav.cli.main`), and the table adds the ratio of the medians.
 
