@@ -19,7 +19,7 @@ from typing import Callable, NamedTuple, Protocol, Sequence
 
 import numpy as np
 from gymnasium.vector import AutoresetMode
-from tqdm import tqdm  # not tqdm.auto: its asyncio import costs every evaluation's start-up ~30 ms
+from tqdm import tqdm  # not tqdm.auto, which imports asyncio and ssl into every evaluation's start-up
 
 from crowdnav.envs.observation import ObservationBuilder
 from crowdnav.envs.vector_env import CrowdNavVectorEnv
