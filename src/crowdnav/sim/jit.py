@@ -10,6 +10,9 @@ C-callable wrapper is never used at all. So:
   TypeError, where numba's own dispatcher would crash the interpreter).
 
 (`python benchmarks/compile_profile.py` times what a first run compiles.)
+
+Both load cached code without numba's compiler registries (`QuickLoadingCache`): a warm run
+compiles nothing, and importing those registries was a fifth of its time.
 """
 
 from __future__ import annotations
@@ -17,10 +20,42 @@ from __future__ import annotations
 from typing import Any, Callable
 
 from numba import njit
+from numba.core.caching import FunctionCache
 from numba.core.registry import CPUDispatcher
+from numba.core.runtime import rtsys
 
-kernel = njit(cache=True, no_cfunc_wrapper=True)
+
+class QuickLoadingCache(FunctionCache):
+    """numba's disk cache of one function, loading from it without refreshing the target context.
+
+    numba's `load_overload` first refreshes the context: it imports and installs every lowering
+    registry of its compiler (about 0.4 s, once per process), which loaded code never uses;
+    running it needs only numba's runtime, initialised here. A compile still refreshes the context
+    itself (`numba.core.compiler.compile_extra`), so nothing is missing when a kernel must compile.
+    """
+
+    def load_overload(self, sig: Any, target_context: Any) -> Any:
+        rtsys.initialize(target_context)
+        with self._guard_against_spurious_io_errors():
+            return self._load_overload(sig, target_context)
+
+
+def _quick_loading(dispatcher: CPUDispatcher) -> CPUDispatcher:
+    """`dispatcher` with its cache loading through QuickLoadingCache, where numba's internals are
+    those it was written for (another numba version keeps numba's own loading)."""
+    cache = getattr(dispatcher, "_cache", None)
+    if type(cache) is FunctionCache and all(hasattr(cache, name) for name in ("_load_overload",
+                                                                              "_guard_against_spurious_io_errors")):
+        cache.__class__ = QuickLoadingCache  # a subclass adding no state: only the loading changes
+    return dispatcher
+
+
+_wrapped = njit(cache=True, no_cfunc_wrapper=True)
 _unwrapped = njit(cache=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+
+
+def kernel(func: Callable) -> CPUDispatcher:
+    return _quick_loading(_wrapped(func))
 
 
 class HelperDispatcher(CPUDispatcher):
@@ -32,6 +67,6 @@ class HelperDispatcher(CPUDispatcher):
 
 
 def helper(func: Callable) -> HelperDispatcher:
-    dispatcher = _unwrapped(func)
+    dispatcher = _quick_loading(_unwrapped(func))
     dispatcher.__class__ = HelperDispatcher  # the same object layout: only the call from Python changes
     return dispatcher
