@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import json
 import subprocess
 import sys
@@ -48,6 +49,22 @@ def test_evaluate_bad_input_is_one_clear_message(capsys):
     assert "scenario.num_humans" in err and "Traceback" not in err
     assert main(["evaluate", "--episodes", "600"]) == 2
     assert "600 episodes exceed the test split's 500 cases" in capsys.readouterr().err
+
+
+def test_the_command_leaves_the_garbage_collector_as_it_found_it(tmp_path, capsys):
+    # (it pauses collections while it imports: a long training must not run without them)
+    assert gc.isenabled()
+    assert main(["evaluate", "--policy", "linear", "--episodes", "1", "--out", str(tmp_path / "a"), "-q"]) == 0
+    assert gc.isenabled()
+    with pytest.raises(SystemExit):
+        main(["evaluate", "--no-such-option"])
+    assert gc.isenabled()
+    gc.disable()
+    try:
+        assert main(["evaluate", "--policy", "linear", "--episodes", "1", "--out", str(tmp_path / "b"), "-q"]) == 0
+        assert not gc.isenabled()
+    finally:
+        gc.enable()
 
 
 def test_render_writes_png_and_animation(tmp_path):

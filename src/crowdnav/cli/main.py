@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import gc
 import logging
 import os
 import sys
@@ -317,10 +318,31 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+_startup_frozen = False
+
+
+def parse_args(argv: list[str] | None) -> argparse.Namespace:
+    """The command line, parsed with the garbage collector paused: building the parser imports
+    crowdnav and its libraries, long-lived objects that collections traced for nothing (a tenth
+    of a warm one-episode run); the first call then puts them out of its reach (`gc.freeze`) for
+    the rest of the process."""
+    global _startup_frozen
+    collecting = gc.isenabled()
+    gc.disable()
+    try:
+        return build_parser().parse_args(argv)
+    finally:
+        if not _startup_frozen:
+            gc.freeze()
+            _startup_frozen = True
+        if collecting:
+            gc.enable()
+
+
 def main(argv: list[str] | None = None) -> int:
     from crowdnav.sim import compile_ahead
 
-    args = build_parser().parse_args(argv)
+    args = parse_args(argv)
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING, format="%(levelname)s %(message)s")
     try:
         with compile_ahead.allowed():  # a first run on a new machine compiles on two cores
