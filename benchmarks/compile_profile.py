@@ -4,9 +4,9 @@ includes the helpers it compiles). These are the main process's compiles: the co
 forked child compile the policy's kernels meanwhile (`crowdnav.sim.compile_ahead`), which this
 process then loads from the cache; `CROWDNAV_COMPILE_AHEAD=0 python benchmarks/compile_profile.py`
 profiles every compile in one process. Further arguments go to `evaluate` (`--preset corridor`:
-walls).
+walls); `--env` profiles a first `CrowdNavEnv` reset and step instead (a library process: no child).
 
-    python benchmarks/compile_profile.py [EVALUATE ARGUMENTS]
+    python benchmarks/compile_profile.py [EVALUATE ARGUMENTS | --env]
 """
 
 from __future__ import annotations
@@ -44,9 +44,16 @@ def main() -> None:
     listener = CompileTimes()
     event.register("numba:compile", listener)
     start = time.perf_counter()
-    with tempfile.TemporaryDirectory() as out:
-        crowdnav_main(["evaluate", "--policy", "orca", "--episodes", "1", "--quiet", "--out", os.path.join(out, "run"),
-                       *sys.argv[1:]])
+    if sys.argv[1:] == ["--env"]:
+        from crowdnav.envs import CrowdNavEnv
+
+        env = CrowdNavEnv()
+        env.reset(seed=0)
+        env.step(0)
+    else:
+        with tempfile.TemporaryDirectory() as out:
+            crowdnav_main(["evaluate", "--policy", "orca", "--episodes", "1", "--quiet", "--out",
+                           os.path.join(out, "run"), *sys.argv[1:]])
     print(f"\nin-process total {time.perf_counter() - start:.2f} s; compiles (s, nested):", file=sys.stderr)
     for name, values in sorted(listener.seconds.items(), key=lambda kv: -sum(kv[1]))[:15]:
         print(f"  {name:<40} {len(values)} x {sum(values):.2f}", file=sys.stderr)

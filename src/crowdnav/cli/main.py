@@ -120,6 +120,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
 def cmd_simulate(args: argparse.Namespace) -> int:
     from crowdnav.evaluation.replay import replay
+    from crowdnav.sim.npz import write_npz_atomic
     from crowdnav.sim.scenarios.file_scenario import ScenarioFileError, load_scenario_file
 
     if args.steps < 0:
@@ -136,9 +137,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     if result.outcome is not None:
         arrays["outcome"] = np.array(result.outcome)
     out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(out.name + ".tmp.npz")
-    np.savez(tmp, **arrays)
-    tmp.replace(out)
+    write_npz_atomic(out, arrays)
     steps = result.positions.shape[0] - 1
     ending = f", outcome {result.outcome}" if result.outcome is not None else ""
     print(f"wrote {out}: {steps} steps of {result.positions.shape[1]} agents{ending}")

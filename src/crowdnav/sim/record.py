@@ -7,6 +7,8 @@ from pathlib import Path
 
 import numpy as np
 
+from crowdnav.sim.npz import write_npz_atomic
+
 
 @dataclass(frozen=True)
 class EpisodeRecord:
@@ -65,12 +67,9 @@ OPTIONAL_FIELDS = ("attention", "value")
 
 
 def save_record(record: EpisodeRecord, path: str | Path) -> None:
-    """Write a record as .npz atomically (temporary file, then rename). Uncompressed: float
-    trajectories hardly compress, and compressing slowed the writing of an evaluation's records."""
-    path = Path(path)
-    tmp = path.with_name(path.name + ".tmp.npz")
-    np.savez(tmp, **record.to_arrays())
-    tmp.replace(path)
+    """Write a record as .npz atomically (`crowdnav.sim.npz`). Uncompressed: float trajectories
+    hardly compress, and compressing slowed the writing of an evaluation's records."""
+    write_npz_atomic(path, record.to_arrays())
 
 
 def load_record(path: str | Path) -> EpisodeRecord:
