@@ -34,7 +34,7 @@ def with_np_savez(record, path: Path) -> None:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rounds", type=int, default=7)
-    parser.add_argument("--dir", type=Path, default=None, help="where to write (default: the system's temporary directory)")
+    parser.add_argument("--dir", type=Path, default=None, help="where to write (default: the temporary directory)")
     args = parser.parse_args()
     config = load_preset("crowdnav")
     records = evaluate(config, make_policy("orca", config), split_seeds(config, "test"), progress=False).records

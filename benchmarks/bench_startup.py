@@ -1,9 +1,10 @@
 """Whole-process costs as a user meets them: `crowdnav evaluate --policy orca` on 500 test
-episodes and on 1 episode with numba's cache warm, and on 1 episode on an empty cache (a first run
-on a new machine: every kernel compiles, the policy's in a forked child, `crowdnav.sim.compile_ahead`),
-also with that child turned off (CROWDNAV_COMPILE_AHEAD=0), and the same two with walls (`--preset
-corridor`: ORCA compiles its walls code); and a first `CrowdNavEnv` reset and step on an empty
-cache (what a `gym.make` user waits for once per machine).
+episodes (also with `--out`: writing their records) and on 1 episode with numba's cache warm, and
+on 1 episode on an empty cache (a first run on a new machine: every kernel compiles, the policy's
+in a forked child, `crowdnav.sim.compile_ahead`), also with that child turned off
+(CROWDNAV_COMPILE_AHEAD=0), and the same two with walls (`--preset corridor`: ORCA compiles its
+walls code); and a first `CrowdNavEnv` reset and step on an empty cache (what a `gym.make` user
+waits for once per machine).
 
 The commands alternate, each round in the same order, so that drifts of the machine's speed hit
 all alike; the table gives min / median / max over the rounds, and each command's CPU seconds
@@ -12,8 +13,9 @@ from disk (0: the files came from the page cache, so a slow run was the CPU's). 
 is a fresh NUMBA_CACHE_DIR per run. With `--baseline CHECKOUT` (another clone of crowdnav, e.g. an older
 commit) every command also runs from that checkout's `src/`, alternating with this one's (the
 `crowdnav` command as `python -m crowdnav.cli.main`), and the table adds the ratio of the medians.
+`--only TEXT` runs the commands whose row names contain TEXT (e.g. `--only "warm cache"`).
 
-    python benchmarks/bench_startup.py [--repeats 5] [--baseline /tmp/base]
+    python benchmarks/bench_startup.py [--repeats 5] [--baseline /tmp/base] [--only TEXT]
 """
 
 from __future__ import annotations
@@ -34,9 +36,12 @@ from common import host_speed, machine
 EVALUATE = ["crowdnav", "evaluate", "--policy", "orca", "--quiet"]
 CORRIDOR = EVALUATE + ["--preset", "corridor", "--episodes", "1"]
 FIRST_STEP = "from crowdnav.envs import CrowdNavEnv; env = CrowdNavEnv(); env.reset(seed=0); env.step(0)"
+OUT = "{out}"  # a fresh directory for each run
 SERIAL = {"CROWDNAV_COMPILE_AHEAD": "0"}  # no forked child compiling the policy's kernels
 RUNS = {  # the command, whether numba's cache starts empty, and its environment variables
     "`evaluate --policy orca`, 500 test episodes, warm cache": (EVALUATE, False, {}),
+    "the same with `--out` (writing the summary, table and 500 records), warm cache":
+        (EVALUATE + ["--out", OUT], False, {}),
     "`evaluate --policy orca`, 1 episode, warm cache": (EVALUATE + ["--episodes", "1"], False, {}),
     "`evaluate --policy orca`, 1 episode, empty cache": (EVALUATE + ["--episodes", "1"], True, {}),
     "the same, CROWDNAV_COMPILE_AHEAD=0 (all compiles in one process)": (EVALUATE + ["--episodes", "1"], True, SERIAL),
@@ -60,6 +65,7 @@ def timed(command: list[str], empty_cache: bool, variables: dict[str, str], chec
             command = [sys.executable, "-m", "crowdnav.cli.main", *command[1:]]
         env["PYTHONPATH"] = str(checkout / "src")
     with tempfile.TemporaryDirectory() as cache:
+        command = [arg.replace(OUT, os.path.join(cache, "run")) for arg in command]
         if empty_cache:
             env["NUMBA_CACHE_DIR"] = cache
         before, start = resource.getrusage(resource.RUSAGE_CHILDREN), time.perf_counter()
@@ -73,15 +79,19 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--baseline", type=Path, help="another crowdnav checkout, timed alternately")
+    parser.add_argument("--only", default="", help="run only the commands whose names contain this")
     args = parser.parse_args()
+    rows = {name: run for name, run in RUNS.items() if args.only in name}
+    if not rows:
+        parser.error(f"no command's name contains {args.only!r}")
     checkouts = {"crowdnav": None} if args.baseline is None else {
         "baseline": args.baseline.resolve(), "this checkout": Path(__file__).resolve().parents[1]}
     print(f"{machine()}, load average {os.getloadavg()[0]:.2f}, {host_speed()} before the runs")
     for checkout in checkouts.values():
         timed(EVALUATE, False, {}, checkout)  # fills the default cache
-    runs: dict[tuple[str, str], list[Run]] = {(name, label): [] for name in RUNS for label in checkouts}
+    runs: dict[tuple[str, str], list[Run]] = {(name, label): [] for name in rows for label in checkouts}
     for _ in range(args.repeats):
-        for name, (command, empty_cache, variables) in RUNS.items():
+        for name, (command, empty_cache, variables) in rows.items():
             for label, checkout in checkouts.items():
                 runs[name, label].append(timed(command, empty_cache, variables, checkout))
     print(f"load average {os.getloadavg()[0]:.2f}, {host_speed()} after the runs")
@@ -90,14 +100,14 @@ def main() -> None:
     if args.baseline is None:
         print("| command | s (min / median / max) | CPU s, median | blocks read, max |")
         print("|---|---|---|---|")
-        for name in RUNS:
+        for name in rows:
             cpu = statistics.median(run.cpu for run in runs[name, "crowdnav"])
             blocks = max(run.blocks_read for run in runs[name, "crowdnav"])
             print(f"| {name} | {spread[name, 'crowdnav']} | {cpu:.2f} | {blocks} |")
         return
     print(f"| command | {args.baseline}, s | this checkout, s | baseline / this |")
     print("|---|---|---|---|")
-    for name in RUNS:
+    for name in rows:
         ratio = statistics.median(seconds[name, "baseline"]) / statistics.median(seconds[name, "this checkout"])
         print(f"| {name} | {spread[name, 'baseline']} | {spread[name, 'this checkout']} | {ratio:.2f} |")
 
