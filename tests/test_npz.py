@@ -1,6 +1,5 @@
 """crowdnav's .npz writer against NumPy's: `np.load` reads back every array as `np.savez` would
-have stored it, the archive is a valid zip, and what the classic zip format cannot hold goes to
-`np.savez`."""
+have stored it, the archive is a valid zip, and what needs zip64 goes to `np.savez`."""
 
 import zipfile
 
@@ -46,7 +45,7 @@ def test_the_same_arrays_give_the_same_bytes_and_objects_are_refused():
         npz_bytes({"objects": np.array([{}, None], dtype=object)})
 
 
-def test_what_the_classic_zip_format_cannot_hold_goes_to_np_savez(tmp_path, monkeypatch):
+def test_what_needs_zip64_goes_to_np_savez(tmp_path, monkeypatch):
     assert npz_bytes({f"a{k}": np.zeros(0) for k in range(0x10000)}) is None  # more members than it counts
     monkeypatch.setattr(npz, "npz_bytes", lambda arrays: None)
     write_npz_atomic(tmp_path / "r.npz", {"x": np.arange(3)})

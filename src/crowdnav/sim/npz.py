@@ -2,10 +2,10 @@
 
 An evaluation writes one record per episode, each of about twenty small arrays, and `np.savez`
 spends most of its time in `zipfile`'s per-member bookkeeping: it wrote 500 records about three
-times as slowly as this module (`python benchmarks/bench_records.py`). An archive
-here is a plain zip of STORED `.npy` members (NumPy's own headers, `numpy.lib.format`), which
-`np.load` reads as it reads `np.savez`'s (`tests/test_npz.py`); what the classic zip format cannot
-hold (4 GiB, 65535 members) goes to `np.savez`.
+times as slowly as this module (`python benchmarks/bench_records.py`). An archive here is a plain
+zip of STORED `.npy` members (NumPy's own headers, `numpy.lib.format`), which `np.load` reads as
+it reads `np.savez`'s (`tests/test_npz.py`); what needs zip's 64-bit extensions (2 GiB, 65535
+members, where `zipfile` starts using them) goes to `np.savez`.
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 from numpy.lib import format as npy_format
 
-_ZIP32_LIMIT = 0xFFFFFFFF
+_ZIP64_FROM = (1 << 31) - 1  # sizes and offsets from which zipfile writes zip64 records
 _VERSION = 20  # the zip version needed for STORED members
 _MADE_BY = 3 << 8 | _VERSION  # (Unix: the external attributes hold the file mode)
 _DOS_DATE = 1 << 5 | 1  # 1980-01-01, the format's first day: the same arrays give the same bytes
@@ -28,7 +28,7 @@ _UTF8_NAME = 0x800
 def _npy(array: np.ndarray) -> bytes:
     """`array` as a .npy file (what `np.save` writes)."""
     if array.dtype.hasobject:
-        raise ValueError("an .npz record holds no Python objects (they would need pickling)")
+        raise ValueError("an .npz written here holds no Python objects (they would need pickling)")
     header = io.BytesIO()
     npy_format.write_array_header_1_0(header, npy_format.header_data_from_array_1_0(array))
     fortran = array.flags.f_contiguous and not array.flags.c_contiguous  # as the header says
@@ -36,7 +36,7 @@ def _npy(array: np.ndarray) -> bytes:
 
 
 def npz_bytes(arrays: dict[str, np.ndarray]) -> bytes | None:
-    """The .npz archive of `arrays` (name -> array), or None where the classic zip format cannot hold it."""
+    """The .npz archive of `arrays` (name -> array), or None where it needs zip64."""
     parts, directory, offset = [], [], 0
     for key, value in arrays.items():
         name, data = (key + ".npy").encode("utf-8"), _npy(np.asanyarray(value))
@@ -49,7 +49,7 @@ def npz_bytes(arrays: dict[str, np.ndarray]) -> bytes | None:
         parts += [local, name, data]
         offset += len(local) + len(name) + len(data)
     central = b"".join(directory)
-    if offset + len(central) > _ZIP32_LIMIT or len(directory) > 0xFFFF:
+    if offset + len(central) > _ZIP64_FROM or len(directory) > 0xFFFF:
         return None
     end = struct.pack("<4s4H2LH", b"PK\x05\x06", 0, 0, len(directory), len(directory), len(central), offset, 0)
     return b"".join(parts) + central + end
