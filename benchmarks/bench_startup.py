@@ -4,7 +4,7 @@ on 1 episode on an empty cache (a first run on a new machine: every kernel compi
 in a forked child, `crowdnav.sim.compile_ahead`), also with that child turned off
 (CROWDNAV_COMPILE_AHEAD=0), and the same two with walls (`--preset corridor`: ORCA compiles its
 walls code); and a first `CrowdNavEnv` reset and step on an empty cache (what a `gym.make` user
-waits for once per machine).
+waits for once per machine) and on a warm one (in every new process).
 
 The commands alternate, each round in the same order, so that drifts of the machine's speed hit
 all alike; the table gives min / median / max over the rounds, and each command's CPU seconds
@@ -48,6 +48,7 @@ RUNS = {  # the command, whether numba's cache starts empty, and its environment
     "`evaluate --policy orca --preset corridor` (walls), 1 episode, empty cache": (CORRIDOR, True, {}),
     "the same, CROWDNAV_COMPILE_AHEAD=0": (CORRIDOR, True, SERIAL),
     "a first `CrowdNavEnv` reset and step, empty cache": ([sys.executable, "-c", FIRST_STEP], True, {}),
+    "a first `CrowdNavEnv` reset and step, warm cache": ([sys.executable, "-c", FIRST_STEP], False, {}),
 }
 
 
