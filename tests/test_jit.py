@@ -1,7 +1,7 @@
 """crowdnav's numba decorators: a helper (compiled without a CPython wrapper) refuses a call from
 Python with a clear error instead of crashing the interpreter, and still works from kernels; a
 kernel loaded from numba's cache runs without numba's compiler registries, which a later compile
-in the same process still finds."""
+in the same process still finds; with numba's JIT disabled the kernels run as Python, alike."""
 
 import json
 import math
@@ -60,3 +60,15 @@ def test_a_cached_kernel_loads_without_numbas_compiler_registries_and_a_later_co
     assert loaded["gaps"] == compiled["gaps"]
     assert compiled["registries"] and not loaded["registries"]
     assert loaded["compiled"] == compiled["compiled"] == math.atan2(1.0, 1.0) + 2.0
+
+
+def test_with_numbas_jit_disabled_the_kernels_run_as_python_and_play_the_same_episodes(tmp_path):
+    # (NUMBA_DISABLE_JIT=1 is how numba's users step through a kernel in Python)
+    tables = {}
+    for disabled in ("0", "1"):
+        out = tmp_path / disabled
+        command = [sys.executable, "-m", "crowdnav", "evaluate", "--policy", "orca", "--episodes", "2", "-q",
+                   "--out", str(out)]
+        subprocess.run(command, check=True, capture_output=True, env={**os.environ, "NUMBA_DISABLE_JIT": disabled})
+        tables[disabled] = (out / "episodes.csv").read_text()
+    assert tables["1"] == tables["0"]

@@ -68,5 +68,6 @@ class HelperDispatcher(CPUDispatcher):
 
 def helper(func: Callable) -> HelperDispatcher:
     dispatcher = _quick_loading(_unwrapped(func))
-    dispatcher.__class__ = HelperDispatcher  # the same object layout: only the call from Python changes
+    if isinstance(dispatcher, CPUDispatcher):  # (with NUMBA_DISABLE_JIT=1, numba returns `func` itself)
+        dispatcher.__class__ = HelperDispatcher  # the same object layout: only the call from Python changes
     return dispatcher
