@@ -12,7 +12,8 @@ C-callable wrapper is never used at all. So:
 (`python benchmarks/compile_profile.py` times what a first run compiles.)
 
 Both load cached code without numba's compiler registries (`QuickLoadingCache`): a warm run
-compiles nothing, and importing those registries was a fifth of its time.
+compiles nothing, and importing those registries was over a quarter of its time
+(BENCHMARKS.md, 2026-12-17 afternoon).
 """
 
 from __future__ import annotations
