@@ -83,13 +83,16 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
             that `set_config` can later switch to a larger crowd.
         fuse_humans: plan ORCA humans inside the step's kernel (`CrowdSimulator`'s option: fewer
             calls per step, a longer first compile; what the single `CrowdNavEnv` asks for).
+        threads: how many threads ORCA's humans may use on a large batch (`CrowdSimulator`'s
+            option; default one per CPU the process may use, at most OMP_NUM_THREADS); the same
+            episodes for any.
     """
 
     def __init__(self, num_envs: int = 8, preset: str = "crowdnav", config: SimConfig | None = None,
                  overrides: dict[str, Any] | None = None, action_type: str = "discrete",
                  components: Components | None = None, observation: str | ObservationBuilder = "humans",
                  privileged: bool = False, autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
-                 max_humans: int | None = None, fuse_humans: bool = False) -> None:
+                 max_humans: int | None = None, fuse_humans: bool = False, threads: int | None = None) -> None:
         self.config = resolve_config(preset, config, overrides)
         self.num_envs = num_envs
         self.autoreset_mode = AutoresetMode(autoreset_mode)
@@ -97,7 +100,7 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
         self.components = components
         self.fuse_humans = fuse_humans
         self.sim = CrowdSimulator(self.config, num_envs=num_envs, components=components, max_humans=max_humans,
-                                  fuse_humans=fuse_humans)
+                                  fuse_humans=fuse_humans, threads=threads)
         self.observation = make_observation(observation)
         self.privileged = privileged
         self.actions = action_table(self.config, action_type)
@@ -123,7 +126,7 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
         """Switch to `config` (e.g. the next stage of a curriculum); call `reset` next. The spaces stay
         as they are: its crowd must fit the observation and its walls the current ones."""
         sim = CrowdSimulator(config, self.num_envs, self.components, max_humans=self.sim.state.max_humans,
-                             fuse_humans=self.fuse_humans)
+                             fuse_humans=self.fuse_humans, threads=self.sim.threads)
         if sim.scenario.max_walls != self.sim.scenario.max_walls:
             raise ValueError("the new setting has another number of walls than the observation holds")
         if config.robot.kinematics != self.config.robot.kinematics or config.robot.v_pref != self.config.robot.v_pref:

@@ -5,7 +5,8 @@ that: a CPython wrapper adds about 4 ms of compiling per array argument
 (`python benchmarks/bench_numba_wrappers.py`), also to a function that Python never calls; the
 C-callable wrapper is never used at all. So:
 
-- `kernel`: a function called from Python (it keeps the CPython wrapper);
+- `kernel`: a function called from Python (it keeps the CPython wrapper, which releases the GIL
+  while the kernel runs: `crowdnav.sim.env_threads` runs chunks of a batch on several threads);
 - `helper`: a function called only from other kernels (no wrapper; called from Python it raises
   TypeError, where numba's own dispatcher would crash the interpreter).
 
@@ -51,7 +52,7 @@ def _quick_loading(dispatcher: CPUDispatcher) -> CPUDispatcher:
     return dispatcher
 
 
-_wrapped = njit(cache=True, no_cfunc_wrapper=True)
+_wrapped = njit(cache=True, no_cfunc_wrapper=True, nogil=True)
 _unwrapped = njit(cache=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 
 

@@ -21,8 +21,9 @@ from typing import NamedTuple, Sequence
 import numpy as np
 
 from crowdnav.sim.config import SimConfig
+from crowdnav.sim.env_threads import resolve_threads
 from crowdnav.sim.fused_step import NONFINITE_ACTION, FusedORCAStep, FusedStep, fused_step_for
-from crowdnav.sim.humans import HUMAN_MODELS, HumanModel
+from crowdnav.sim.humans import HUMAN_MODELS, HumanModel, ORCAHumans
 from crowdnav.sim.kinematics import KINEMATICS, Kinematics
 from crowdnav.sim.outcome import episode_end
 from crowdnav.sim.rewards import REWARDS, RewardFn
@@ -78,17 +79,23 @@ class CrowdSimulator:
             that later settings with larger crowds fit the same arrays.
         fuse_humans: with the default components and ORCA humans, plan the humans inside the
             step's kernel too (`FusedORCAStep`: fewer calls per step, a longer first compile).
+        threads: how many threads the ORCA humans of a large batch may use (default: one per CPU
+            this process may use, `crowdnav.sim.env_threads.default_threads`); the same episodes
+            for any. A human model passed in `components` keeps its own.
     """
 
     def __init__(self, config: SimConfig, num_envs: int = 1, components: Components | None = None,
-                 max_humans: int | None = None, fuse_humans: bool = False) -> None:
+                 max_humans: int | None = None, fuse_humans: bool = False, threads: int | None = None) -> None:
         if num_envs < 1:
             raise ValueError(f"num_envs must be at least 1, got {num_envs}")
         c = components or Components()
         self.config = config
         self.num_envs = num_envs
         self.scenario = c.scenario or make_scenario(config.scenario, config.robot)
+        self.threads = resolve_threads(threads)
         self.human_model = c.human_model or make_human_model(config)
+        if c.human_model is None and isinstance(self.human_model, ORCAHumans):
+            self.human_model.threads = self.threads
         self.kinematics = c.kinematics or KINEMATICS.build(config.robot.kinematics)
         self.reward_fn = c.reward or make_reward(config)
         self.termination = c.termination or make_termination(config)

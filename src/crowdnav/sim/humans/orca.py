@@ -27,10 +27,12 @@ class ORCAHumans:
     """Each human runs ORCA against the other humans, and the robot when it is visible.
 
     The robot is agent N (after the humans) in the kernel's arrays; it is never computed here.
+    `threads`: how many threads a large batch's kernel may use (the same velocities for any).
     """
 
-    def __init__(self, params: ORCAParams = ORCAParams()) -> None:
+    def __init__(self, params: ORCAParams = ORCAParams(), threads: int = 1) -> None:
         self.params = params
+        self.threads = threads
         self._agents = AgentArrays()
 
     def velocities(self, state: WorldState, time_step: float, running: np.ndarray) -> np.ndarray:
@@ -38,7 +40,7 @@ class ORCAHumans:
         agents = self._agents.get(s.num_envs, s.max_humans + 1)
         write_agents(s, running, p.radius_margin, agents)
         out = solve(agents, o, p.neighbor_dist, p.max_neighbors, p.time_horizon,
-                    p.time_horizon_obst, time_step)
+                    p.time_horizon_obst, time_step, self.threads)
         return out[:, :-1]
 
 

@@ -16,6 +16,7 @@ import math
 import numpy as np
 from numba import njit
 
+from crowdnav.sim.env_threads import run_over_envs
 from crowdnav.sim.jit import helper, kernel
 from crowdnav.sim.obstacles import ObstacleArrays
 
@@ -508,14 +509,22 @@ class AgentArrays:
 
 
 def solve(agents: tuple[np.ndarray, ...], obstacles: ObstacleArrays, neighbor_dist: float, max_neighbors: int,
-          time_horizon: float, time_horizon_obst: float, time_step: float) -> np.ndarray:
+          time_horizon: float, time_horizon_obst: float, time_step: float, threads: int = 1) -> np.ndarray:
     """New velocities (E, A, 2) of the computed agents among `agents` (from `AgentArrays`), zero
-    for the others, with the walls of `obstacles`."""
-    o = obstacles
+    for the others, with the walls of `obstacles`; on up to `threads` threads for large batches
+    (`crowdnav.sim.env_threads`: the same velocities)."""
     out = np.zeros_like(agents[0])
-    walls, search = kernel_options(o, out.shape[1], GRID_MIN_AGENTS, BOUNDED_MIN_AGENTS)
-    orca_kernel(*agents, float(neighbor_dist), int(max_neighbors), float(time_horizon), float(time_horizon_obst),
-                float(time_step), *walls, out, *search)
+    num_envs, num_agents = out.shape[0], out.shape[1]
+    walls, search = kernel_options(obstacles, num_agents, GRID_MIN_AGENTS, BOUNDED_MIN_AGENTS)
+    params = (float(neighbor_dist), int(max_neighbors), float(time_horizon), float(time_horizon_obst),
+              float(time_step))
+
+    def envs(first: int, end: int) -> None:
+        chunk = slice(first, end)
+        orca_kernel(*(a[chunk] for a in agents), *params, *(None if w is None else w[chunk] for w in walls),
+                    out[chunk], *search)
+
+    run_over_envs(envs, num_envs, num_agents, threads)
     return out
 
 

@@ -1,0 +1,63 @@
+"""Steady-state VectorEnv env-steps with ORCA's humans on one thread and on several, in one run.
+
+Two VectorEnvs of the same setting (one `threads=1`, one `threads=N`, default: every CPU this
+process may use) step the same random lattice actions, autoresets included, after a warm-up long
+enough for episodes to end at scattered steps; their chunks of steps alternate, so both see the
+same host. The table gives µs per env-step (min / median / max over the chunks), the ratio of
+the medians, and whether the two ended in the same state (they must: `crowdnav.sim.env_threads`).
+
+    python benchmarks/bench_env_threads.py [--chunks 20] [--threads N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import time
+
+import numpy as np
+
+from bench_steady_state import SETTINGS, spread
+from common import host_speed, machine
+from crowdnav.envs import CrowdNavVectorEnv
+from crowdnav.sim.env_threads import default_threads
+
+
+def compare(humans: int, envs: int, threads: int, warmup: int, chunks: int, steps_per_chunk: int = 10):
+    vecs = [CrowdNavVectorEnv(num_envs=envs, overrides=SETTINGS[humans], threads=t) for t in (1, threads)]
+    rngs = [np.random.default_rng(0) for _ in vecs]
+    steps = [lambda vec=vec, rng=rng: vec.step(rng.integers(0, 81, envs)) for vec, rng in zip(vecs, rngs)]
+    for vec, step in zip(vecs, steps):
+        vec.reset(seed=0)
+        for _ in range(warmup):
+            step()
+    times: list[list[float]] = [[], []]
+    for _ in range(chunks):
+        for k, step in enumerate(steps):
+            start = time.perf_counter()
+            for _ in range(steps_per_chunk):
+                step()
+            times[k].append((time.perf_counter() - start) / (steps_per_chunk * envs) * 1e6)
+    same = all(np.array_equal(getattr(vecs[0].sim.state, name), getattr(vecs[1].sim.state, name))
+               for name in ("human_position", "human_velocity", "robot_position", "time"))
+    return times, same
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--chunks", type=int, default=20)
+    parser.add_argument("--envs", type=int, default=1024)
+    parser.add_argument("--threads", type=int, default=default_threads())
+    args = parser.parse_args()
+    print(f"{machine()}, load average {os.getloadavg()[0]:.2f}, {host_speed()} before the runs")
+    print(f"| humans | envs | µs per env-step, 1 thread | {args.threads} threads | 1 thread / {args.threads} | same state |")
+    print("|---|---|---|---|---|---|")
+    for humans in SETTINGS:
+        (one, many), same = compare(humans, args.envs, args.threads, 200, args.chunks)
+        ratio = statistics.median(one) / statistics.median(many)
+        print(f"| {humans} | {args.envs} | {spread(one)} | {spread(many)} | {ratio:.2f} | {same} |", flush=True)
+
+
+if __name__ == "__main__":
+    main()
