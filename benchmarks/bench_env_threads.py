@@ -1,6 +1,7 @@
 """Steady-state VectorEnv env-steps with ORCA's humans on one thread and on several, in one run.
 
-Two VectorEnvs of the same setting (one `threads=1`, one `threads=N`, default: every CPU this
+Settings: 5 humans on CrowdNav's 4 m circle, 20 on an 8 m one, 50 on a 20 m one; 1024 envs (a
+training batch) and 100 (`crowdnav evaluate`'s batch). Two VectorEnvs of the same setting (one `threads=1`, one `threads=N`, default: every CPU this
 process may use) step the same random lattice actions, autoresets included, after a warm-up long
 enough for episodes to end at scattered steps; their chunks of steps alternate, so both see the
 same host. The table gives µs per env-step (min / median / max over the chunks), the ratio of
@@ -18,13 +19,19 @@ import time
 
 import numpy as np
 
-from bench_steady_state import SETTINGS, spread
+from bench_steady_state import spread
 from common import host_speed, machine
 from crowdnav.envs import CrowdNavVectorEnv
 from crowdnav.sim.env_threads import default_threads
 
 
-def compare(humans: int, envs: int, threads: int, warmup: int, chunks: int, steps_per_chunk: int = 10):
+SETTINGS = {5: {"scenario.num_humans": 5}, 20: {"scenario.num_humans": 20, "scenario.circle_radius": 8.0},
+            50: {"scenario.num_humans": 50, "scenario.circle_radius": 20.0}}
+ROWS = [(5, 1024), (50, 1024), (5, 100), (20, 100), (50, 100)]
+
+
+def compare(humans: int, envs: int, threads: int, warmup: int, chunks: int):
+    steps_per_chunk = max(10, 10240 // envs)  # (a chunk of 10240 env-steps or more)
     vecs = [CrowdNavVectorEnv(num_envs=envs, overrides=SETTINGS[humans], threads=t) for t in (1, threads)]
     rngs = [np.random.default_rng(0) for _ in vecs]
     steps = [lambda vec=vec, rng=rng: vec.step(rng.integers(0, 81, envs)) for vec, rng in zip(vecs, rngs)]
@@ -47,16 +54,15 @@ def compare(humans: int, envs: int, threads: int, warmup: int, chunks: int, step
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--chunks", type=int, default=20)
-    parser.add_argument("--envs", type=int, default=1024)
     parser.add_argument("--threads", type=int, default=default_threads())
     args = parser.parse_args()
     print(f"{machine()}, load average {os.getloadavg()[0]:.2f}, {host_speed()} before the runs")
     print(f"| humans | envs | µs per env-step, 1 thread | {args.threads} threads | 1 thread / {args.threads} | same state |")
     print("|---|---|---|---|---|---|")
-    for humans in SETTINGS:
-        (one, many), same = compare(humans, args.envs, args.threads, 200, args.chunks)
+    for humans, envs in ROWS:
+        (one, many), same = compare(humans, envs, args.threads, 200, args.chunks)
         ratio = statistics.median(one) / statistics.median(many)
-        print(f"| {humans} | {args.envs} | {spread(one)} | {spread(many)} | {ratio:.2f} | {same} |", flush=True)
+        print(f"| {humans} | {envs} | {spread(one)} | {spread(many)} | {ratio:.2f} | {same} |", flush=True)
 
 
 if __name__ == "__main__":

@@ -18,10 +18,10 @@ from typing import TYPE_CHECKING, Callable
 if TYPE_CHECKING:
     from concurrent.futures import ThreadPoolExecutor
 
-# Agents (env x agent pairs) per chunk at least: ORCA spends 0.1-0.7 µs per agent (5 to 50 humans),
-# a hand-over about 0.1 ms; CrowdNav's 5 humans x 1024 envs gain nothing from two threads and
-# stay on one (`python benchmarks/bench_env_threads.py`).
-MIN_ITEMS_PER_CHUNK = 4096
+# Agents (env x agent pairs) per chunk at least: ORCA spends 0.2-0.7 µs per agent (5 to 50 humans),
+# a hand-over about 0.05 ms. So evaluate's batches of 100 envs of CrowdNav's 5 humans stay on one
+# thread; of 20 humans they run on two, 1.4x faster (`python benchmarks/bench_env_threads.py`).
+MIN_ITEMS_PER_CHUNK = 1024
 CHUNKS_PER_THREAD = 4
 
 _pools: dict[int, ThreadPoolExecutor] = {}
