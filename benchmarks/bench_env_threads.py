@@ -1,11 +1,13 @@
 """Steady-state VectorEnv env-steps with ORCA's humans on one thread and on several, in one run.
 
 Settings: 5 humans on CrowdNav's 4 m circle, 20 on an 8 m one, 50 on a 20 m one; 1024 envs (a
-training batch) and 100 (`crowdnav evaluate`'s batch). Two VectorEnvs of the same setting (one `threads=1`, one `threads=N`, default: every CPU this
-process may use) step the same random lattice actions, autoresets included, after a warm-up long
-enough for episodes to end at scattered steps; their chunks of steps alternate, so both see the
-same host. The table gives µs per env-step (min / median / max over the chunks), the ratio of
-the medians, and whether the two ended in the same state (they must: `crowdnav.sim.env_threads`).
+training batch) and 100 (`crowdnav evaluate`'s batch). Two VectorEnvs of the same setting, one
+with `threads=1` and one with `threads=N` (default: every CPU this process may use), step the
+same random lattice actions, autoresets included, after a warm-up long enough for episodes to
+end at scattered steps; their chunks of steps alternate, so both see the same host. The table
+gives µs per env-step (min / median / max over the chunks), the share of the one-thread env's
+time spent in its humans' ORCA (agent arrays and kernel), the ratio of the medians, and whether
+the two ended in the same state (they must: `crowdnav.sim.env_threads`).
 
     python benchmarks/bench_env_threads.py [--chunks 20] [--threads N]
 """
@@ -39,6 +41,16 @@ def compare(humans: int, envs: int, threads: int, warmup: int, chunks: int):
         vec.reset(seed=0)
         for _ in range(warmup):
             step()
+    in_orca = [0.0]
+    velocities = vecs[0].sim.human_model.velocities
+
+    def timed_velocities(*args):
+        start = time.perf_counter()
+        out = velocities(*args)
+        in_orca[0] += time.perf_counter() - start
+        return out
+
+    vecs[0].sim.human_model.velocities = timed_velocities  # (the one-thread env's ORCA, timed)
     times: list[list[float]] = [[], []]
     for _ in range(chunks):
         for k, step in enumerate(steps):
@@ -48,7 +60,8 @@ def compare(humans: int, envs: int, threads: int, warmup: int, chunks: int):
             times[k].append((time.perf_counter() - start) / (steps_per_chunk * envs) * 1e6)
     same = all(np.array_equal(getattr(vecs[0].sim.state, name), getattr(vecs[1].sim.state, name))
                for name in ("human_position", "human_velocity", "robot_position", "time"))
-    return times, same
+    share = in_orca[0] / (sum(times[0]) * steps_per_chunk * envs * 1e-6)
+    return times, same, share
 
 
 def main() -> None:
@@ -57,12 +70,14 @@ def main() -> None:
     parser.add_argument("--threads", type=int, default=default_threads())
     args = parser.parse_args()
     print(f"{machine()}, load average {os.getloadavg()[0]:.2f}, {host_speed()} before the runs")
-    print(f"| humans | envs | µs per env-step, 1 thread | {args.threads} threads | 1 thread / {args.threads} | same state |")
-    print("|---|---|---|---|---|---|")
+    print(f"| humans | envs | µs per env-step, 1 thread | ORCA's share | {args.threads} threads "
+          f"| 1 thread / {args.threads} | same state |")
+    print("|---|---|---|---|---|---|---|")
     for humans, envs in ROWS:
-        (one, many), same = compare(humans, envs, args.threads, 200, args.chunks)
+        (one, many), same, share = compare(humans, envs, args.threads, 200, args.chunks)
         ratio = statistics.median(one) / statistics.median(many)
-        print(f"| {humans} | {envs} | {spread(one)} | {spread(many)} | {ratio:.2f} | {same} |", flush=True)
+        print(f"| {humans} | {envs} | {spread(one)} | {share:.0%} | {spread(many)} | {ratio:.2f} | {same} |",
+              flush=True)
 
 
 if __name__ == "__main__":

@@ -4,9 +4,10 @@ reset kernel against the per-env Python scenario path, in one run, and the singl
 After a warm-up long enough for the episodes to end at scattered steps, the steps are timed in
 chunks; the table gives min / median / max over the chunks (µs per env-step) and the ratio of
 the medians. Random lattice actions, ORCA humans, circle crossing (5 humans on CrowdNav's 4 m
-circle; 50 on a 20 m circle).
+circle; 50 on a 20 m circle); the VectorEnv on its default threads unless `--threads N`
+(`bench_env_threads.py` compares thread counts in one run).
 
-    python benchmarks/bench_steady_state.py [--chunks 30]
+    python benchmarks/bench_steady_state.py [--chunks 30] [--threads N]
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ import numpy as np
 
 from common import host_speed, machine
 from crowdnav.envs import CrowdNavEnv, CrowdNavVectorEnv
+from crowdnav.sim.env_threads import default_threads
 
 SETTINGS = {5: {"scenario.num_humans": 5}, 50: {"scenario.num_humans": 50, "scenario.circle_radius": 20.0}}
 
@@ -34,8 +36,8 @@ def chunk_times(step, steps_per_chunk: int, chunks: int, env_steps_per_step: int
     return times
 
 
-def vector_env(humans: int, envs: int, batched: bool, warmup: int, chunks: int) -> list[float]:
-    vec = CrowdNavVectorEnv(num_envs=envs, overrides=SETTINGS[humans])
+def vector_env(humans: int, envs: int, batched: bool, warmup: int, chunks: int, threads: int) -> list[float]:
+    vec = CrowdNavVectorEnv(num_envs=envs, overrides=SETTINGS[humans], threads=threads)
     if not batched:
         vec.sim.scenario.sample_batch = None  # the per-env Python path (sample_episode) instead
     vec.reset(seed=0)
@@ -69,13 +71,15 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--chunks", type=int, default=30)
     parser.add_argument("--envs", type=int, default=1024)
+    parser.add_argument("--threads", type=int, default=default_threads(), help="the VectorEnv's (default: its own)")
     args = parser.parse_args()
-    print(f"{machine()}, load average {os.getloadavg()[0]:.2f}, {host_speed()} before the runs")
+    print(f"{machine()}, load average {os.getloadavg()[0]:.2f}, {host_speed()} before the runs; "
+          f"VectorEnv threads={args.threads}")
     print("| env | humans | envs | reset path | µs per env-step (min / median / max) | per-env path / batched |")
     print("|---|---|---|---|---|---|")
     for humans in SETTINGS:
-        batched = vector_env(humans, args.envs, True, 200, args.chunks)
-        python = vector_env(humans, args.envs, False, 200, args.chunks)
+        batched = vector_env(humans, args.envs, True, 200, args.chunks, args.threads)
+        python = vector_env(humans, args.envs, False, 200, args.chunks, args.threads)
         ratio = statistics.median(python) / statistics.median(batched)
         print(f"| VectorEnv | {humans} | {args.envs} | batched kernel | {spread(batched)} | {ratio:.2f} |")
         print(f"| VectorEnv | {humans} | {args.envs} | per env (Python) | {spread(python)} | |", flush=True)
