@@ -7,9 +7,10 @@ same random lattice actions, autoresets included, after a warm-up long enough fo
 end at scattered steps; their chunks of steps alternate, so both see the same host. The table
 gives µs per env-step (min / median / max over the chunks), the share of the one-thread env's
 time spent in its humans' ORCA (agent arrays and kernel), the ratio of the medians, and whether
-the two ended in the same state (they must: `crowdnav.sim.env_threads`).
+the two ended in the same state (they must: `crowdnav.sim.env_threads`). `--busy` runs one
+CPU-bound process (a Python loop) beside the whole run, as on a shared machine.
 
-    python benchmarks/bench_env_threads.py [--chunks 20] [--threads N]
+    python benchmarks/bench_env_threads.py [--chunks 20] [--threads N] [--busy]
 """
 
 from __future__ import annotations
@@ -17,6 +18,8 @@ from __future__ import annotations
 import argparse
 import os
 import statistics
+import subprocess
+import sys
 import time
 
 import numpy as np
@@ -64,12 +67,7 @@ def compare(humans: int, envs: int, threads: int, warmup: int, chunks: int):
     return times, same, share
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--chunks", type=int, default=20)
-    parser.add_argument("--threads", type=int, default=default_threads())
-    args = parser.parse_args()
-    print(f"{machine()}, load average {os.getloadavg()[0]:.2f}, {host_speed()} before the runs")
+def table(args: argparse.Namespace) -> None:
     print(f"| humans | envs | µs per env-step, 1 thread | ORCA's share | {args.threads} threads "
           f"| 1 thread / {args.threads} | same state |")
     print("|---|---|---|---|---|---|---|")
@@ -78,6 +76,24 @@ def main() -> None:
         ratio = statistics.median(one) / statistics.median(many)
         print(f"| {humans} | {envs} | {spread(one)} | {share:.0%} | {spread(many)} | {ratio:.2f} | {same} |",
               flush=True)
+
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--chunks", type=int, default=20)
+    parser.add_argument("--threads", type=int, default=default_threads())
+    parser.add_argument("--busy", action="store_true", help="one CPU-bound process beside the run")
+    args = parser.parse_args()
+    print(f"{machine()}, load average {os.getloadavg()[0]:.2f}, {host_speed()} before the runs"
+          + ("; one CPU-bound process beside them" if args.busy else ""))
+    hog = subprocess.Popen([sys.executable, "-c", "while True: pass"]) if args.busy else None
+    try:
+        table(args)
+    finally:
+        if hog is not None:
+            hog.kill()
+            hog.wait()
 
 
 if __name__ == "__main__":
