@@ -20,7 +20,9 @@ import yaml
 
 from crowdnav.cli.main import main
 from crowdnav.sweeps import load_spec, run_sweep
+from crowdnav.sim.env_threads import default_threads
 from crowdnav.sweeps.cell import RESULT_FILE, RUNNING_FILE
+from crowdnav.sweeps.executors import share_cpus
 
 pytestmark = pytest.mark.xdist_group("test_sweeps")  # one worker builds the module's fixtures once
 
@@ -98,6 +100,16 @@ def run_with_a_kill(spec_path: Path, out: Path, **kwargs) -> tuple[str, list[int
         stop.set()
         killer.join()
     return results.read_text(), killed
+
+
+def test_a_local_worker_process_gets_its_share_of_the_cpus_unless_the_user_set_one(monkeypatch):
+    environ = {k: v for k, v in os.environ.items() if k != "OMP_NUM_THREADS"}
+    monkeypatch.setattr(os, "environ", environ)  # (what a spawned worker starts from)
+    share_cpus(1)
+    assert environ["OMP_NUM_THREADS"] == "1" and default_threads() == 1
+    environ["OMP_NUM_THREADS"] = "7"
+    share_cpus(1)
+    assert environ["OMP_NUM_THREADS"] == "7"
 
 
 @pytest.mark.slow

@@ -9,10 +9,12 @@ from __future__ import annotations
 
 import logging
 import multiprocessing
+import os
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Callable
 
+from crowdnav.sim.env_threads import default_threads
 from crowdnav.sweeps.cell import run_cell
 
 log = logging.getLogger(__name__)
@@ -25,12 +27,21 @@ def run_serial(jobs: list[Job], on_done: OnDone) -> None:
         on_done(index, run_cell(*job))
 
 
+def share_cpus(threads: int) -> None:
+    """A worker's share of the CPUs for its env threads (`crowdnav.sim.env_threads`), passed as
+    Ray passes a task's: OMP_NUM_THREADS, unless the user set it."""
+    os.environ.setdefault("OMP_NUM_THREADS", str(threads))
+
+
 def run_processes(jobs: list[Job], workers: int, on_done: OnDone, retries: int = 2) -> None:
-    """A pool of `workers` processes; if one dies, the pool is rebuilt and its unfinished cells rerun."""
+    """A pool of `workers` processes, each with its share of the CPUs (`share_cpus`); if one dies,
+    the pool is rebuilt and its unfinished cells rerun."""
     pending = dict(enumerate(jobs))
     attempts = {index: 0 for index in pending}
+    share = (max(1, default_threads() // workers),)
     while pending:
-        with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+        with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"), initializer=share_cpus,
+                                 initargs=share) as pool:
             futures = {pool.submit(run_cell, *job): index for index, job in pending.items()}
             try:
                 while futures:
