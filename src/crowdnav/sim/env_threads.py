@@ -18,9 +18,10 @@ from typing import TYPE_CHECKING, Callable
 if TYPE_CHECKING:
     from concurrent.futures import ThreadPoolExecutor
 
-# Agents (env x agent pairs) per chunk at least: ORCA spends 0.2-0.7 µs per agent (5 to 50 humans),
-# a hand-over about 0.05 ms. So evaluate's batches of 100 envs of CrowdNav's 5 humans stay on one
-# thread; of 20 humans they run on two, 1.4x faster (`python benchmarks/bench_env_threads.py`).
+# Agents (env x agent pairs) per chunk at least, so that a chunk's work outweighs handing it to a
+# thread: evaluate's batches of 100 envs of CrowdNav's 5 humans stay on one thread; of 20 humans
+# they run on two, 1.35-1.37x faster, and 1024 envs of 5 humans 1.10-1.12x (BENCHMARKS.md,
+# `python benchmarks/bench_env_threads.py`).
 MIN_ITEMS_PER_CHUNK = 1024
 CHUNKS_PER_THREAD = 4
 
@@ -88,7 +89,8 @@ def run_over_envs(work: Callable[[int, int], None], num_envs: int, items_per_env
 def _executor(threads: int) -> ThreadPoolExecutor:
     """The process's pool of `threads` helper threads (shared, so that many envs in one process do not
     multiply threads; they idle between steps)."""
-    from concurrent.futures import ThreadPoolExecutor  # (10 ms to import: only runs that use threads pay it)
+    # (imported here: about 10 ms, `python -X importtime`, that only runs using threads pay)
+    from concurrent.futures import ThreadPoolExecutor
 
     with _pools_lock:
         if threads not in _pools:
