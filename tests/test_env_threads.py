@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import multiprocessing
-import threading
 
 import numpy as np
 import pytest
@@ -36,16 +35,17 @@ def test_orca_humans_on_three_threads_play_the_episodes_of_one_bit_for_bit(monke
     kernel = orca_module.orca_kernel
 
     def counted(position, *args):
-        batches.append((position.shape[0], threading.get_ident()))
+        batches.append(position.shape[0])
         return kernel(position, *args)
 
     monkeypatch.setattr(orca_module, "orca_kernel", counted)
     one_rewards, one_state = play(preset, overrides, 1, 60)
-    assert {size for size, _ in batches} == {12}
+    assert set(batches) == {12}
     batches.clear()
     monkeypatch.setattr(env_threads, "MIN_ITEMS_PER_CHUNK", 10)  # chunks of one to two envs
+    monkeypatch.setattr(env_threads, "_pools", {})
     many_rewards, many_state = play(preset, overrides, 3, 60)
-    assert max(size for size, _ in batches) < 12 and len({ident for _, ident in batches}) > 1
+    assert max(batches) < 12 and 2 in env_threads._pools  # chunks, and two helper threads
     np.testing.assert_array_equal(np.array(one_rewards), np.array(many_rewards))
     for name in one_state:
         np.testing.assert_array_equal(one_state[name], many_state[name], err_msg=name)
