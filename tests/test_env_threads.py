@@ -1,4 +1,4 @@
-"""ORCA's batch on several threads plays the same episodes as on one."""
+"""A batch's humans (ORCA, social force) on several threads play the same episodes as on one."""
 
 from __future__ import annotations
 
@@ -9,8 +9,10 @@ import pytest
 
 from crowdnav.envs import CrowdNavVectorEnv
 from crowdnav.sim import env_threads
+from crowdnav.sim.config import SocialForceConfig
 from crowdnav.sim.env_threads import default_threads, env_chunks, resolve_threads, run_over_envs
 from crowdnav.sim.humans import orca_kernel as orca_module
+from crowdnav.sim.humans import social_force as social_force_module
 from crowdnav.sim.humans.base import preferred_velocity
 from crowdnav.sim.obstacles import build_obstacles
 from rvo_reference import PARAMS, random_scene
@@ -29,16 +31,25 @@ def play(preset: str, overrides: dict, threads: int, steps: int) -> tuple[list[n
                                                                 "time")}
 
 
-@pytest.mark.parametrize("preset, overrides", [("crowdnav", {"scenario.num_humans": 10}), ("corridor", {})])
-def test_orca_humans_on_three_threads_play_the_episodes_of_one_bit_for_bit(monkeypatch, preset, overrides):
+SOCIAL_FORCE = {"human_model": {"type": "social_force"}}
+
+
+@pytest.mark.parametrize("preset, overrides, module, kernel_name", [
+    ("crowdnav", {"scenario.num_humans": 10}, orca_module, "orca_kernel"),
+    ("corridor", {}, orca_module, "orca_kernel"),  # walls
+    ("group_crossing", {}, social_force_module, "social_force_velocities"),  # walking groups
+    ("corridor", SOCIAL_FORCE, social_force_module, "social_force_velocities"),
+])
+def test_humans_on_three_threads_play_the_episodes_of_one_bit_for_bit(monkeypatch, preset, overrides, module,
+                                                                        kernel_name):
     batches = []
-    kernel = orca_module.orca_kernel
+    kernel = getattr(module, kernel_name)
 
     def counted(position, *args):
         batches.append(position.shape[0])
         return kernel(position, *args)
 
-    monkeypatch.setattr(orca_module, "orca_kernel", counted)
+    monkeypatch.setattr(module, kernel_name, counted)
     one_rewards, one_state = play(preset, overrides, 1, 60)
     assert set(batches) == {12}
     batches.clear()
@@ -49,27 +60,30 @@ def test_orca_humans_on_three_threads_play_the_episodes_of_one_bit_for_bit(monke
     np.testing.assert_array_equal(np.array(one_rewards), np.array(many_rewards))
     for name in one_state:
         np.testing.assert_array_equal(one_state[name], many_state[name], err_msg=name)
+    assert np.abs(one_state["human_velocity"]).max() > 0  # (the humans walk)
 
 
-def scene_batch(seeds: range) -> tuple[tuple[np.ndarray, ...], np.ndarray, np.ndarray]:
-    """RVO2 parity scenes, each in its own env with its own walls, padded to the largest."""
+def scene_batch(seeds: range) -> tuple[tuple[np.ndarray, ...], np.ndarray, np.ndarray, np.ndarray]:
+    """RVO2 parity scenes, each in its own env with its own walls, padded to the largest: ORCA's
+    agent arrays, the walls, their mask, the goals."""
     scenes = [random_scene(np.random.default_rng(seed), with_walls=True) for seed in seeds]
     envs, agents, walls = len(scenes), max(len(s["radius"]) for s in scenes), max(len(s["walls"]) for s in scenes)
     position, velocity, pref = np.zeros((envs, agents, 2)), np.zeros((envs, agents, 2)), np.zeros((envs, agents, 2))
     radius, speed, present = np.full((envs, agents), 0.3), np.ones((envs, agents)), np.zeros((envs, agents), bool)
-    segments, active = np.zeros((envs, walls, 4)), np.zeros((envs, walls), bool)
+    segments, active, goal = np.zeros((envs, walls, 4)), np.zeros((envs, walls), bool), np.zeros((envs, agents, 2))
     for e, s in enumerate(scenes):
         n, w = len(s["radius"]), len(s["walls"])
         position[e, :n], velocity[e, :n], radius[e, :n], speed[e, :n] = s["position"], s["velocity"], s["radius"], \
             s["max_speed"]
+        goal[e, :n] = s["goal"]
         pref[e, :n] = preferred_velocity(s["position"], s["goal"], s["max_speed"])
         position[e, n:] = 100.0 + np.arange(agents - n)[:, None]  # padding: far away, never computed nor seen
         present[e, :n], segments[e, :w], active[e, :w] = True, s["walls"], True
-    return (position, velocity, radius, speed, pref, present, present.copy()), segments, active
+    return (position, velocity, radius, speed, pref, present, present.copy()), segments, active, goal
 
 
 def test_orca_in_chunks_of_envs_gives_each_env_the_velocities_of_its_own_scene(monkeypatch):
-    agents, segments, active = scene_batch(range(1, 40, 2))
+    agents, segments, active, _ = scene_batch(range(1, 40, 2))
     params = (PARAMS["neighbor_dist"], PARAMS["max_neighbors"], PARAMS["time_horizon"], PARAMS["time_horizon_obst"],
               0.25)
     whole = orca_module.solve(agents, build_obstacles(segments, active), *params, threads=1)
@@ -80,6 +94,23 @@ def test_orca_in_chunks_of_envs_gives_each_env_the_velocities_of_its_own_scene(m
     np.testing.assert_array_equal(chunked, whole)
     np.testing.assert_array_equal(whole, np.array(alone))
     assert np.abs(whole[agents[5]]).max() > 0  # (the scenes' agents move)
+
+
+def test_social_force_in_chunks_of_envs_gives_each_env_the_velocities_of_its_own_scene(monkeypatch):
+    (position, velocity, _, speed, _, present, _), walls, active, goal = scene_batch(range(1, 40, 2))
+    group = np.where(np.arange(position.shape[1]) % 3 == 0, -1, np.arange(position.shape[1]) // 3)  # pairs, loners
+    per_env = [position, velocity, goal, speed, np.broadcast_to(group, present.shape).copy(), present, present,
+               walls, active]
+
+    def run(envs: slice, threads: int) -> np.ndarray:
+        return social_force_module.run_social_force(SocialForceConfig(), *(a[envs] for a in per_env), 0.25, threads)
+
+    whole = run(slice(None), 1)
+    alone = [run(slice(e, e + 1), 1)[0] for e in range(len(walls))]
+    monkeypatch.setattr(env_threads, "MIN_ITEMS_PER_CHUNK", 1)
+    np.testing.assert_array_equal(run(slice(None), 3), whole)
+    np.testing.assert_array_equal(whole, np.array(alone))
+    assert np.abs(whole[present]).max() > 0
 
 
 def test_chunks_cover_the_batch_in_order_and_small_batches_stay_whole(monkeypatch):

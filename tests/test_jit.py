@@ -62,6 +62,37 @@ def test_a_cached_kernel_loads_without_numbas_compiler_registries_and_a_later_co
     assert loaded["compiled"] == compiled["compiled"] == math.atan2(1.0, 1.0) + 2.0
 
 
+STALE_MODULE = """
+import os
+from numba import njit
+from crowdnav.sim.jit import kernel
+
+def add(a, b):
+    return a + b
+
+if os.environ["DECORATOR"] == "kernel":
+    add = kernel(add)
+else:  # the decorator of crowdnav's kernels before they released the GIL
+    add = njit(cache=True, no_cfunc_wrapper=True)(add)
+print(add(1.0, 2.0), sum(add.stats.cache_hits.values()), add.targetoptions.get("nogil", False))
+"""
+
+
+def test_a_kernel_cached_with_other_compile_flags_compiles_again_instead_of_loading_them(tmp_path):
+    (tmp_path / "stale_kernel.py").write_text(STALE_MODULE)
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache"), "PYTHONPATH": str(tmp_path)}
+
+    def run(decorator: str) -> list[str]:
+        out = subprocess.run([sys.executable, "-c", "import stale_kernel"], capture_output=True, text=True, check=True,
+                             env={**env, "DECORATOR": decorator}).stdout
+        return out.split()
+
+    assert run("njit") == ["3.0", "0", "False"]  # compiled and cached, holding the GIL
+    assert run("njit") == ["3.0", "1", "False"]  # (numba's cache loads it in a later process)
+    assert run("kernel") == ["3.0", "0", "True"]  # not that entry: compiled again, releasing the GIL
+    assert run("kernel") == ["3.0", "1", "True"]  # and its own entry loads
+
+
 def test_with_numbas_jit_disabled_the_kernels_run_as_python_and_play_the_same_episodes(tmp_path):
     # (NUMBA_DISABLE_JIT=1 is how numba's users step through a kernel in Python)
     tables = {}

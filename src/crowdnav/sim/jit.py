@@ -27,14 +27,24 @@ from numba.core.registry import CPUDispatcher
 from numba.core.runtime import rtsys
 
 
+# What crowdnav's decorators compile with, beyond numba's defaults: part of every cache entry's key,
+# since numba's own key (signature, CPU, bytecode) leaves the flags out, and a kernel cached before
+# crowdnav released the GIL would otherwise load still holding it.
+COMPILE_FLAGS = "nogil kernels, no cfunc wrappers"
+
+
 class QuickLoadingCache(FunctionCache):
-    """numba's disk cache of one function, loading from it without refreshing the target context.
+    """numba's disk cache of one function, loading from it without refreshing the target context,
+    its entries keyed also by COMPILE_FLAGS.
 
     numba's `load_overload` first refreshes the context: it imports and installs every lowering
     registry of its compiler (about 0.4 s, once per process), which loaded code never uses;
     running it needs only numba's runtime, initialised here. A compile still refreshes the context
     itself (`numba.core.compiler.compile_extra`), so nothing is missing when a kernel must compile.
     """
+
+    def _index_key(self, sig: Any, codegen: Any) -> Any:
+        return (*super()._index_key(sig, codegen), COMPILE_FLAGS)
 
     def load_overload(self, sig: Any, target_context: Any) -> Any:
         rtsys.initialize(target_context)
@@ -46,7 +56,7 @@ def _quick_loading(dispatcher: CPUDispatcher) -> CPUDispatcher:
     """`dispatcher` with its cache loading through QuickLoadingCache, where numba's internals are
     those it was written for (another numba version keeps numba's own loading)."""
     cache = getattr(dispatcher, "_cache", None)
-    if type(cache) is FunctionCache and all(hasattr(cache, name) for name in ("_load_overload",
+    if type(cache) is FunctionCache and all(hasattr(cache, name) for name in ("_load_overload", "_index_key",
                                                                               "_guard_against_spurious_io_errors")):
         cache.__class__ = QuickLoadingCache  # a subclass adding no state: only the loading changes
     return dispatcher

@@ -23,7 +23,7 @@ import numpy as np
 from crowdnav.sim.config import SimConfig
 from crowdnav.sim.env_threads import resolve_threads
 from crowdnav.sim.fused_step import NONFINITE_ACTION, FusedORCAStep, FusedStep, fused_step_for
-from crowdnav.sim.humans import HUMAN_MODELS, HumanModel, ORCAHumans
+from crowdnav.sim.humans import HUMAN_MODELS, HumanModel
 from crowdnav.sim.kinematics import KINEMATICS, Kinematics
 from crowdnav.sim.outcome import episode_end
 from crowdnav.sim.rewards import REWARDS, RewardFn
@@ -79,9 +79,10 @@ class CrowdSimulator:
             that later settings with larger crowds fit the same arrays.
         fuse_humans: with the default components and ORCA humans, plan the humans inside the
             step's kernel too (`FusedORCAStep`: fewer calls per step, a longer first compile).
-        threads: how many threads the ORCA humans of a large batch may use (default: one per CPU
-            this process may use, `crowdnav.sim.env_threads.default_threads`); the same episodes
-            for any. A human model passed in `components` keeps its own.
+        threads: how many threads the human model may use on a large batch (ORCA's and social
+            force's; default: one per CPU this process may use, `crowdnav.sim.env_threads.
+            default_threads`); the same episodes for any. A human model passed in `components`
+            keeps its own.
     """
 
     def __init__(self, config: SimConfig, num_envs: int = 1, components: Components | None = None,
@@ -94,7 +95,7 @@ class CrowdSimulator:
         self.scenario = c.scenario or make_scenario(config.scenario, config.robot)
         self.threads = resolve_threads(threads)
         self.human_model = c.human_model or make_human_model(config)
-        if c.human_model is None and isinstance(self.human_model, ORCAHumans):
+        if c.human_model is None and hasattr(self.human_model, "threads"):  # (HumanModel's optional attribute)
             self.human_model.threads = self.threads
         self.kinematics = c.kinematics or KINEMATICS.build(config.robot.kinematics)
         self.reward_fn = c.reward or make_reward(config)

@@ -11,7 +11,11 @@ from crowdnav.sim.state import WorldState
 
 
 class HumanModel(Protocol):
-    """Chooses the humans' velocities for one step from the state at the start of that step."""
+    """Chooses the humans' velocities for one step from the state at the start of that step.
+
+    A model may also have a `threads` attribute (ORCA's and social force's do): the simulator that
+    builds it sets it to the threads its large batches may use (`crowdnav.sim.env_threads`).
+    """
 
     def velocities(self, state: WorldState, time_step: float, running: np.ndarray) -> np.ndarray:
         """New human velocities (E, N, 2) in m/s; envs where `running` (E,) is False may hold anything."""

@@ -5,33 +5,41 @@ from __future__ import annotations
 import numpy as np
 
 from crowdnav.sim.config import SocialForceConfig
+from crowdnav.sim.env_threads import run_over_envs
 from crowdnav.sim.humans.social_force_kernel import social_force_velocities
 from crowdnav.sim.state import WorldState
 
 
 def run_social_force(config: SocialForceConfig, position: np.ndarray, velocity: np.ndarray, goal: np.ndarray,
                      v_pref: np.ndarray, group: np.ndarray, compute: np.ndarray, observable: np.ndarray,
-                     walls: np.ndarray, wall_active: np.ndarray, time_step: float) -> np.ndarray:
-    """Social force velocities (E, A, 2) for the `compute` agents; zeros elsewhere."""
+                     walls: np.ndarray, wall_active: np.ndarray, time_step: float, threads: int = 1) -> np.ndarray:
+    """Social force velocities (E, A, 2) for the `compute` agents; zeros elsewhere; on up to
+    `threads` threads for large batches (`crowdnav.sim.env_threads`: the same velocities)."""
     c = config
     out = np.zeros_like(position)
-    social_force_velocities(
-        position, velocity, goal, v_pref, group, compute, observable, walls, wall_active,
-        float(time_step), c.relaxation_time, c.repulsion_strength, c.repulsion_range, c.step_time,
-        c.interaction_range, c.wall_strength, c.wall_range, float(np.cos(np.radians(c.fov_half_angle))), c.out_of_view_factor,
-        c.max_speed_factor, c.group_gaze, c.group_cohesion, c.group_repulsion, c.group_repulsion_dist,
-        float(np.radians(c.group_vision_half_angle)), out)
+    per_env = (position, velocity, goal, v_pref, group, compute, observable, walls, wall_active)
+    params = (float(time_step), c.relaxation_time, c.repulsion_strength, c.repulsion_range, c.step_time,
+              c.interaction_range, c.wall_strength, c.wall_range, float(np.cos(np.radians(c.fov_half_angle))),
+              c.out_of_view_factor, c.max_speed_factor, c.group_gaze, c.group_cohesion, c.group_repulsion,
+              c.group_repulsion_dist, float(np.radians(c.group_vision_half_angle)))
+
+    def envs(first: int, end: int) -> None:
+        social_force_velocities(*(a[first:end] for a in per_env), *params, out[first:end])
+
+    run_over_envs(envs, out.shape[0], out.shape[1], threads)
     return out
 
 
 class SocialForceHumans:
     """Each human feels the other humans, the walls, its group and, when visible, the robot.
 
-    The robot is agent N in the kernel's arrays and never belongs to a group.
+    The robot is agent N in the kernel's arrays and never belongs to a group. `threads`: how
+    many threads a large batch's kernel may use (the same velocities for any).
     """
 
-    def __init__(self, config: SocialForceConfig = SocialForceConfig()) -> None:
+    def __init__(self, config: SocialForceConfig = SocialForceConfig(), threads: int = 1) -> None:
         self.config = config
+        self.threads = threads
 
     def velocities(self, state: WorldState, time_step: float, running: np.ndarray) -> np.ndarray:
         e = state.num_envs
@@ -43,5 +51,5 @@ class SocialForceHumans:
         compute = np.concatenate([state.human_active & running[:, None], np.zeros((e, 1), dtype=bool)], axis=1)
         observable = np.concatenate([state.human_active, state.robot_visible[:, None]], axis=1)
         out = run_social_force(self.config, position, velocity, goal, v_pref, group, compute, observable,
-                               state.walls, state.wall_active, time_step)
+                               state.walls, state.wall_active, time_step, self.threads)
         return out[:, :-1]
