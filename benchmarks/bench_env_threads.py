@@ -25,13 +25,12 @@ import time
 
 import numpy as np
 
-from bench_steady_state import spread
+from bench_steady_state import STUDY_50, spread
 from common import host_speed, machine
 from crowdnav.envs import CrowdNavVectorEnv
 from crowdnav.sim.env_threads import default_threads
 
 
-STUDY_50 = {"scenario.num_humans": 50, "scenario.num_groups": 15, "scenario.circle_radius": 14.0, "time_limit": 70.0}
 SETTINGS = {  # name: (preset, overrides)
     "ORCA, 5": ("crowdnav", {"scenario.num_humans": 5}),
     "ORCA, 20": ("crowdnav", {"scenario.num_humans": 20, "scenario.circle_radius": 8.0}),

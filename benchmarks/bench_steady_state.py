@@ -4,10 +4,12 @@ reset kernel against the per-env Python scenario path, in one run, and the singl
 After a warm-up long enough for the episodes to end at scattered steps, the steps are timed in
 chunks; the table gives min / median / max over the chunks (µs per env-step) and the ratio of
 the medians. Random lattice actions, ORCA humans, circle crossing (5 humans on CrowdNav's 4 m
-circle; 50 on a 20 m circle); the VectorEnv on its default threads unless `--threads N`
+circle; 50 on a 20 m circle), and social force humans in walking groups (`group_strict`: 10
+humans in 3 groups, and the crowd-size study's 50 in 15 on a 14 m circle), whose batched resets
+are `GroupCrossing.sample_batch`; the VectorEnv on its default threads unless `--threads N`
 (`bench_env_threads.py` compares thread counts in one run).
 
-    python benchmarks/bench_steady_state.py [--chunks 30] [--threads N]
+    python benchmarks/bench_steady_state.py [--chunks 30] [--threads N] [--settings HUMANS ...]
 """
 
 from __future__ import annotations
@@ -23,7 +25,14 @@ from common import host_speed, machine
 from crowdnav.envs import CrowdNavEnv, CrowdNavVectorEnv
 from crowdnav.sim.env_threads import default_threads
 
-SETTINGS = {5: {"scenario.num_humans": 5}, 50: {"scenario.num_humans": 50, "scenario.circle_radius": 20.0}}
+# The crowd-size study's largest group crowd (benchmarks/study/scaling.yaml).
+STUDY_50 = {"scenario.num_humans": 50, "scenario.num_groups": 15, "scenario.circle_radius": 14.0, "time_limit": 70.0}
+SETTINGS = {  # humans: (preset, overrides)
+    "5": ("crowdnav", {"scenario.num_humans": 5}),
+    "50": ("crowdnav", {"scenario.num_humans": 50, "scenario.circle_radius": 20.0}),
+    "10 in 3 groups (group_strict)": ("group_strict", {}),
+    "50 in 15 groups (group_strict)": ("group_strict", STUDY_50),
+}
 
 
 def chunk_times(step, steps_per_chunk: int, chunks: int, env_steps_per_step: int) -> list[float]:
@@ -36,8 +45,9 @@ def chunk_times(step, steps_per_chunk: int, chunks: int, env_steps_per_step: int
     return times
 
 
-def vector_env(humans: int, envs: int, batched: bool, warmup: int, chunks: int, threads: int) -> list[float]:
-    vec = CrowdNavVectorEnv(num_envs=envs, overrides=SETTINGS[humans], threads=threads)
+def vector_env(humans: str, envs: int, batched: bool, warmup: int, chunks: int, threads: int) -> list[float]:
+    preset, overrides = SETTINGS[humans]
+    vec = CrowdNavVectorEnv(num_envs=envs, preset=preset, overrides=overrides, threads=threads)
     if not batched:
         vec.sim.scenario.sample_batch = None  # the per-env Python path (sample_episode) instead
     vec.reset(seed=0)
@@ -48,8 +58,9 @@ def vector_env(humans: int, envs: int, batched: bool, warmup: int, chunks: int, 
     return chunk_times(step, 10, chunks, envs)
 
 
-def single_env(humans: int, warmup: int, chunks: int) -> list[float]:
-    env = CrowdNavEnv(overrides=SETTINGS[humans])
+def single_env(humans: str, warmup: int, chunks: int) -> list[float]:
+    preset, overrides = SETTINGS[humans]
+    env = CrowdNavEnv(preset, overrides=overrides)
     env.reset(seed=0)
     actions = iter(np.random.default_rng(0).integers(81, size=warmup + 200 * chunks).tolist())  # drawn up front
 
@@ -72,18 +83,20 @@ def main() -> None:
     parser.add_argument("--chunks", type=int, default=30)
     parser.add_argument("--envs", type=int, default=1024)
     parser.add_argument("--threads", type=int, default=default_threads(), help="the VectorEnv's (default: its own)")
+    parser.add_argument("--settings", nargs="+", default=list(SETTINGS), choices=list(SETTINGS), metavar="HUMANS",
+                        help=f"the VectorEnv rows (default: all of {list(SETTINGS)})")
     args = parser.parse_args()
     print(f"{machine()}, load average {os.getloadavg()[0]:.2f}, {host_speed()} before the runs; "
           f"VectorEnv threads={args.threads}")
     print("| env | humans | envs | reset path | µs per env-step (min / median / max) | per-env path / batched |")
     print("|---|---|---|---|---|---|")
-    for humans in SETTINGS:
+    for humans in args.settings:
         batched = vector_env(humans, args.envs, True, 200, args.chunks, args.threads)
         python = vector_env(humans, args.envs, False, 200, args.chunks, args.threads)
         ratio = statistics.median(python) / statistics.median(batched)
         print(f"| VectorEnv | {humans} | {args.envs} | batched kernel | {spread(batched)} | {ratio:.2f} |")
         print(f"| VectorEnv | {humans} | {args.envs} | per env (Python) | {spread(python)} | |", flush=True)
-    print(f"| Env | 5 | 1 | batched kernel | {spread(single_env(5, 500, args.chunks))} | |")
+    print(f"| Env | 5 | 1 | batched kernel | {spread(single_env('5', 500, args.chunks))} | |")
 
 
 if __name__ == "__main__":

@@ -92,3 +92,46 @@ def test_the_batched_kernel_draws_the_episodes_of_the_python_scenario(humans, ra
         np.testing.assert_array_equal(batch.robot_position, start.robot_position)
         assert rngs[k].random() == rng.random()
 
+
+
+@pytest.mark.parametrize(("humans", "groups", "circle_radius", "randomize"),
+                         [(10, 3, 5.0, False), (10, 3, 5.0, True), (50, 15, 14.0, False), (4, 2, 3.0, True),
+                          (6, 0, 4.0, False)])
+def test_the_batched_group_kernel_draws_the_episodes_of_the_python_scenario(monkeypatch, humans, groups, circle_radius,
+                                                                           randomize):
+    """GroupCrossing.sample_batch (numba where the first draw places everyone, Python where it
+    redraws) against sample_episode on GroupCrossing.sample: the same scenes, groups included, and
+    generators left in exactly the same state (also the buffered 32-bit half of the group sizes'
+    draws, which the Python path's block sampling empties)."""
+    import crowdnav.sim.scenarios.group_crossing as group_crossing
+    from crowdnav.sim import pcg64
+
+    config = load_preset("group_strict", {"scenario.num_humans": humans, "scenario.num_groups": groups,
+                                          "scenario.circle_radius": circle_radius,
+                                          "scenario.randomize_attributes": randomize})
+    scenario = make_scenario(config.scenario, config.robot)
+    paths = {"python": 0, "emptied": 0}
+
+    def counted_episode(*args):
+        paths["python"] += 1
+        return sample_episode(*args)
+
+    def counted_write(rng, words, empty_buffer=False):
+        paths["emptied"] += empty_buffer
+        pcg64.write_state(rng, words, empty_buffer)
+
+    monkeypatch.setattr(group_crossing, "sample_episode", counted_episode)
+    monkeypatch.setattr(group_crossing, "write_state", counted_write)
+    seeds = [case_seed(config.splits, "test", k) for k in range(300)]
+    rngs = [np.random.default_rng(s) for s in seeds]
+    batch = scenario.sample_batch(rngs)
+    for k, seed in enumerate(seeds):
+        rng = np.random.default_rng(seed)
+        start = sample_episode(scenario, rng)
+        for name in ("human_position", "human_goal", "human_radius", "human_v_pref", "human_group"):
+            np.testing.assert_array_equal(getattr(batch, name)[k], getattr(start, name), err_msg=name)
+        np.testing.assert_array_equal(batch.robot_position, start.robot_position)
+        assert rngs[k].bit_generator.state == rng.bit_generator.state
+    if (humans, randomize) == (10, True):  # both other paths ran
+        assert paths["python"] > 0 and paths["emptied"] > 0
+    assert paths["python"] < len(seeds) and (batch.human_group >= 0).sum() >= 2 * groups

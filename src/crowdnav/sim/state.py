@@ -103,7 +103,8 @@ def empty_state(num_envs: int, max_humans: int, max_walls: int) -> WorldState:
 class EpisodeStarts:
     """Initial states of K episodes with the same N humans, no walls and one robot setting, as a
     batched scenario draws them: human_position, human_goal (K, N, 2); human_radius,
-    human_v_pref (K, N); the humans start at rest and walk alone."""
+    human_v_pref (K, N); the humans start at rest, in the groups of human_group (K, N; -1 for a
+    lone walker) or, without it, all alone."""
 
     human_position: np.ndarray
     human_goal: np.ndarray
@@ -114,6 +115,7 @@ class EpisodeStarts:
     robot_radius: float
     robot_v_pref: float
     robot_heading: float
+    human_group: np.ndarray | None = None
 
 
 def load_episodes(state: WorldState, envs: np.ndarray, starts: EpisodeStarts, robot_visible: bool) -> None:
@@ -129,6 +131,8 @@ def load_episodes(state: WorldState, envs: np.ndarray, starts: EpisodeStarts, ro
     state.human_radius[envs, :n] = starts.human_radius
     state.human_v_pref[envs, :n] = starts.human_v_pref
     state.human_group[envs] = -1
+    if starts.human_group is not None:
+        state.human_group[envs, :n] = starts.human_group
     _load_robot(state, envs, starts, robot_visible)
 
 

@@ -5,9 +5,12 @@ from __future__ import annotations
 import numpy as np
 
 from crowdnav.sim.config import RobotConfig, ScenarioConfig
-from crowdnav.sim.scenarios.base import Placement, episode, human_attributes, rejection_sample
+from crowdnav.sim.pcg64 import read_state, write_state
+from crowdnav.sim.scenarios.base import (MAX_ATTEMPTS, SINGLE_TRIES, Placement, episode, human_attributes,
+                                         rejection_sample, sample_episode)
 from crowdnav.sim.scenarios.circle_crossing import place_circle_crosser
-from crowdnav.sim.state import EpisodeStart
+from crowdnav.sim.scenarios.group_crossing_kernel import sample_group_crossings
+from crowdnav.sim.state import EpisodeStart, EpisodeStarts
 
 MEMBER_GAP = 0.3  # metres between neighbouring members' surfaces when walking abreast
 
@@ -61,6 +64,34 @@ class GroupCrossing:
             v_prefs.append(v_pref)
             groups.append(-1)
         return episode(placement, v_prefs, self.robot, np.pi / 2, groups=groups)
+
+    def sample_batch(self, rngs: list[np.random.Generator]) -> EpisodeStarts:
+        """`sample_episode(self, rng)` for each generator: the scenes whose first draw places
+        everyone in one kernel call, the others (drawn again, with new group sizes) in Python
+        from where their generator started; the same episodes either way."""
+        c, n, k = self.config, self.config.num_humans, len(rngs)
+        starts = [rng.bit_generator.state for rng in rngs]
+        sizes = np.array([group_sizes(rng, c.num_groups, n) for rng in rngs], dtype=np.int64).reshape(k, c.num_groups)
+        words = np.stack([read_state(rng) for rng in rngs])
+        position, goal = np.zeros((k, n, 2)), np.zeros((k, n, 2))
+        radius, v_pref, group = np.zeros((k, n)), np.zeros((k, n)), np.full((k, n), -1, dtype=np.int64)
+        ok, advanced = np.empty(k, dtype=bool), np.empty(k, dtype=bool)
+        sample_group_crossings(words, sizes, n, c.circle_radius, c.randomize_attributes, c.human_radius,
+                               c.human_v_pref, c.spawn_clearance, self.robot.radius, MEMBER_GAP, MAX_ATTEMPTS,
+                               SINGLE_TRIES, position, goal, radius, v_pref, group, ok, advanced)
+        for env, (rng, start) in enumerate(zip(rngs, starts)):
+            if ok[env]:
+                write_state(rng, words[env], empty_buffer=bool(advanced[env]))
+                continue
+            rng.bit_generator.state = start
+            episode_start = sample_episode(self, rng)
+            position[env], goal[env] = episode_start.human_position, episode_start.human_goal
+            radius[env], v_pref[env] = episode_start.human_radius, episode_start.human_v_pref
+            group[env] = episode_start.human_group
+        r = c.circle_radius
+        return EpisodeStarts(position, goal, radius, v_pref, robot_position=np.array([0.0, -r]),
+                             robot_goal=np.array([0.0, r]), robot_radius=self.robot.radius,
+                             robot_v_pref=self.robot.v_pref, robot_heading=np.pi / 2, human_group=group)
 
     def new_goal(self, rng: np.random.Generator, position: np.ndarray) -> np.ndarray:
         return -position.copy()
