@@ -38,7 +38,7 @@ def _try_group_scene(words, sizes, n, circle_radius, randomize, human_radius, hu
     """One draw of a scene into px, py, gx, gy, pr (robot first), v_prefs and groups; returns
     (whether everyone was placed, whether a lone walker took more than single_tries tries)."""
     px[0], py[0], gx[0], gy[0], pr[0] = 0.0, -circle_radius, 0.0, circle_radius, robot_radius
-    count = 1
+    count = np.int64(1)  # (a literal 1 would compile _is_free once more, for Literal[int](1))
     for gid in range(sizes.shape[0]):
         size = sizes[gid]
         v_pref, radius = human_v_pref, human_radius
