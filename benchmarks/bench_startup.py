@@ -3,8 +3,9 @@ episodes (also with `--out`: writing their records) and on 1 episode with numba'
 on 1 episode on an empty cache (a first run on a new machine: every kernel compiles, the policy's
 in a forked child, `crowdnav.sim.compile_ahead`), also with that child turned off
 (CROWDNAV_COMPILE_AHEAD=0), and the same two with walls (`--preset corridor`: ORCA compiles its
-walls code); and a first `CrowdNavEnv` reset and step on an empty cache (what a `gym.make` user
-waits for once per machine) and on a warm one (in every new process).
+walls code); in the group setting (`--preset group_strict`: social force, walking groups) on 500
+episodes, warm, and on 1 episode, empty; and a first `CrowdNavEnv` reset and step on an empty
+cache (what a `gym.make` user waits for once per machine) and on a warm one (in every new process).
 
 The commands alternate, each round in the same order, so that drifts of the machine's speed hit
 all alike; the table gives min / median / max over the rounds, and each command's CPU seconds
@@ -35,6 +36,7 @@ from common import host_speed, machine
 
 EVALUATE = ["crowdnav", "evaluate", "--policy", "orca", "--quiet"]
 CORRIDOR = EVALUATE + ["--preset", "corridor", "--episodes", "1"]
+GROUPS = EVALUATE + ["--preset", "group_strict"]  # walking groups, social force
 FIRST_STEP = "from crowdnav.envs import CrowdNavEnv; env = CrowdNavEnv(); env.reset(seed=0); env.step(0)"
 OUT = "{out}"  # a fresh directory for each run
 SERIAL = {"CROWDNAV_COMPILE_AHEAD": "0"}  # no forked child compiling the policy's kernels
@@ -47,6 +49,9 @@ RUNS = {  # the command, whether numba's cache starts empty, and its environment
     "the same, CROWDNAV_COMPILE_AHEAD=0 (all compiles in one process)": (EVALUATE + ["--episodes", "1"], True, SERIAL),
     "`evaluate --policy orca --preset corridor` (walls), 1 episode, empty cache": (CORRIDOR, True, {}),
     "the same, CROWDNAV_COMPILE_AHEAD=0": (CORRIDOR, True, SERIAL),
+    "`evaluate --policy orca --preset group_strict` (groups), 500 test episodes, warm cache": (GROUPS, False, {}),
+    "`evaluate --policy orca --preset group_strict` (groups), 1 episode, empty cache":
+        (GROUPS + ["--episodes", "1"], True, {}),
     "a first `CrowdNavEnv` reset and step, empty cache": ([sys.executable, "-c", FIRST_STEP], True, {}),
     "a first `CrowdNavEnv` reset and step, warm cache": ([sys.executable, "-c", FIRST_STEP], False, {}),
 }
