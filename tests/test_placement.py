@@ -79,18 +79,24 @@ def test_the_batched_kernel_draws_the_episodes_of_the_python_scenario(humans, ra
     CircleCrossing.sample, the reference: same scenes, generators left in the same state."""
     config = load_preset("crowdnav", {"scenario.num_humans": humans, "scenario.randomize_attributes": randomize})
     scenario = make_scenario(config.scenario, config.robot)
+    assert_batch_draws_the_python_episodes(scenario, config, ("human_position", "human_goal", "human_radius",
+                                                              "human_v_pref"))
+
+
+def assert_batch_draws_the_python_episodes(scenario, config, fields: tuple[str, ...]):
+    """`scenario.sample_batch` of 300 test seeds' generators against `sample_episode` of each: the
+    same `fields` and robot start, and generators left in exactly the same state."""
     seeds = [case_seed(config.splits, "test", k) for k in range(300)]
     rngs = [np.random.default_rng(s) for s in seeds]
     batch = scenario.sample_batch(rngs)
     for k, seed in enumerate(seeds):
         rng = np.random.default_rng(seed)
         start = sample_episode(scenario, rng)
-        np.testing.assert_array_equal(batch.human_position[k], start.human_position)
-        np.testing.assert_array_equal(batch.human_goal[k], start.human_goal)
-        np.testing.assert_array_equal(batch.human_radius[k], start.human_radius)
-        np.testing.assert_array_equal(batch.human_v_pref[k], start.human_v_pref)
+        for name in fields:
+            np.testing.assert_array_equal(getattr(batch, name)[k], getattr(start, name), err_msg=name)
         np.testing.assert_array_equal(batch.robot_position, start.robot_position)
-        assert rngs[k].random() == rng.random()
+        assert rngs[k].bit_generator.state == rng.bit_generator.state
+    return batch
 
 
 
@@ -122,16 +128,8 @@ def test_the_batched_group_kernel_draws_the_episodes_of_the_python_scenario(monk
 
     monkeypatch.setattr(group_crossing, "sample_episode", counted_episode)
     monkeypatch.setattr(group_crossing, "write_state", counted_write)
-    seeds = [case_seed(config.splits, "test", k) for k in range(300)]
-    rngs = [np.random.default_rng(s) for s in seeds]
-    batch = scenario.sample_batch(rngs)
-    for k, seed in enumerate(seeds):
-        rng = np.random.default_rng(seed)
-        start = sample_episode(scenario, rng)
-        for name in ("human_position", "human_goal", "human_radius", "human_v_pref", "human_group"):
-            np.testing.assert_array_equal(getattr(batch, name)[k], getattr(start, name), err_msg=name)
-        np.testing.assert_array_equal(batch.robot_position, start.robot_position)
-        assert rngs[k].bit_generator.state == rng.bit_generator.state
+    batch = assert_batch_draws_the_python_episodes(scenario, config, ("human_position", "human_goal", "human_radius",
+                                                                      "human_v_pref", "human_group"))
     if (humans, randomize) == (10, True):  # both other paths ran
         assert paths["python"] > 0 and paths["emptied"] > 0
-    assert paths["python"] < len(seeds) and (batch.human_group >= 0).sum() >= 2 * groups
+    assert paths["python"] < len(batch.human_group) and (batch.human_group >= 0).sum() >= 2 * groups

@@ -12,9 +12,19 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
 from crowdnav.sim.jit import helper, kernel
 from crowdnav.sim.pcg64 import next_double, uniform
+
+
+@njit(cache=True, inline="always")
+def draw_attributes(words, randomize, human_radius, human_v_pref):
+    """`human_attributes`: (v_pref, radius), CrowdNav's random draws (v_pref first) when enabled."""
+    if randomize:
+        v_pref = uniform(words, 0.5, 1.5)
+        return v_pref, uniform(words, 0.3, 0.5)
+    return human_v_pref, human_radius
 
 
 @helper
@@ -24,10 +34,7 @@ def _try_scene(words, n, circle_radius, randomize, human_radius, human_v_pref, c
     px[0], py[0], pr[0] = 0.0, -circle_radius, robot_radius
     count = 1
     for i in range(n):
-        v_pref, radius = human_v_pref, human_radius
-        if randomize:
-            v_pref = uniform(words, 0.5, 1.5)
-            radius = uniform(words, 0.3, 0.5)
+        v_pref, radius = draw_attributes(words, randomize, human_radius, human_v_pref)
         placed = False
         for _ in range(max_attempts):
             if restarted:

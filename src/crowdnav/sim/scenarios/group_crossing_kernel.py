@@ -17,7 +17,8 @@ import math
 import numpy as np
 
 from crowdnav.sim.jit import helper, kernel
-from crowdnav.sim.pcg64 import next_double, uniform
+from crowdnav.sim.pcg64 import next_double
+from crowdnav.sim.scenarios.circle_crossing_kernel import draw_attributes
 
 
 @helper
@@ -41,10 +42,7 @@ def _try_group_scene(words, sizes, n, circle_radius, randomize, human_radius, hu
     count = np.int64(1)  # (a literal 1 would compile _is_free once more, for Literal[int](1))
     for gid in range(sizes.shape[0]):
         size = sizes[gid]
-        v_pref, radius = human_v_pref, human_radius
-        if randomize:
-            v_pref = uniform(words, 0.5, 1.5)
-            radius = uniform(words, 0.3, 0.5)
+        v_pref, radius = draw_attributes(words, randomize, human_radius, human_v_pref)
         spacing = 2 * radius + member_gap
         placed = False
         for _ in range(max_attempts):
@@ -71,10 +69,7 @@ def _try_group_scene(words, sizes, n, circle_radius, randomize, human_radius, hu
             return False, False
     advanced = False
     while count <= n:  # the lone walkers
-        v_pref, radius = human_v_pref, human_radius
-        if randomize:
-            v_pref = uniform(words, 0.5, 1.5)
-            radius = uniform(words, 0.3, 0.5)
+        v_pref, radius = draw_attributes(words, randomize, human_radius, human_v_pref)
         placed = False
         for attempt in range(max_attempts):
             angle = next_double(words) * 2 * np.pi
