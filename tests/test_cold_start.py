@@ -71,3 +71,12 @@ def test_with_walls_the_child_compiles_the_robots_orca_for_walls(tmp_path):
     report, _ = first_run(tmp_path, True, "--preset", "corridor")
     assert "fused_kernel" in report["compiled_here"]
     assert not {"orca_kernel", "_obstacle_lines", "_fill_agents"} & set(report["compiled_here"])
+
+
+def test_a_first_group_run_has_the_child_compile_the_humans_social_force_and_plays_the_same(tmp_path):
+    (ahead, ahead_summary), (alone, alone_summary) = (first_run(tmp_path / str(a), a, "--preset", "group_strict")
+                                                      for a in (True, False))
+    humans = {"social_force_velocities"}
+    assert humans <= set(alone["compiled_here"]) and not humans & set(ahead["compiled_here"])
+    assert {"sample_group_crossings", "group_gaps"} <= set(ahead["compiled_here"])  # the parent's share
+    assert ahead_summary == alone_summary

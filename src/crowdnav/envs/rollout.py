@@ -71,12 +71,14 @@ def rollout_env(config: SimConfig, num_envs: int, policy: Actor, components: Com
 
 
 def compile_policy(env: CrowdNavVectorEnv, policy: Actor, seeds: Sequence[int]) -> None:
-    """One throwaway decision, so that the policy's kernels compile (a forked child's work): on the
-    scene before a reset, so that they compile while the parent's reset compiles the sampler, or,
-    where walls choose ORCA's code, on the first episodes' scenes."""
+    """One throwaway decision and one plan of the humans' velocities, so that the policy's and the
+    human model's kernels compile (a forked child's work): on the scene before a reset, so that
+    they compile while the parent's reset compiles the sampler and `compile_step` the step's
+    kernels, or, where walls choose ORCA's code, on the first episodes' scenes."""
     if env.sim.scenario.max_walls:
         env.reset(options={"episode_seeds": list(seeds)})
     policy.act(env.observe())
+    env.sim.planned_human_velocity()  # (for ORCA humans, the kernel the ORCA robot just compiled)
 
 
 def run_batch(env: CrowdNavVectorEnv, policy: Actor, seeds: Sequence[int], max_steps: int,

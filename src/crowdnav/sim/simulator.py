@@ -30,7 +30,7 @@ from crowdnav.sim.rewards import REWARDS, RewardFn
 from crowdnav.sim.scenarios import Scenario, make_scenario
 from crowdnav.sim.scenarios.base import sample_episode
 from crowdnav.sim.state import WorldState, empty_state, load_episode, load_episodes, rebuild_obstacles
-from crowdnav.sim.step_context import step_context
+from crowdnav.sim.step_context import StepContext, step_context
 from crowdnav.sim.termination import TERMINATIONS, Termination
 
 
@@ -139,14 +139,19 @@ class CrowdSimulator:
         self._stale[env_ids] = True
 
     def compile_step(self) -> None:
-        """Compile the default components' step kernel now, by stepping a copy of the state with
-        the robot and the humans standing still: nothing of this simulator changes, and the human
-        model's kernels are left to compile where they are first used (`crowdnav.sim.compile_ahead`
-        has another process compile those meanwhile). Other components compile nothing here."""
+        """Compile the step's kernels now, the robot standing still: the default components' fused
+        step on a copy of the state, other components (whose calls change nothing) on the state
+        itself; nothing of this simulator changes. The human model's kernels are left to compile
+        where they are first used (`crowdnav.sim.compile_ahead` has another process compile those
+        meanwhile)."""
+        still = np.zeros((self.num_envs, 2))
         if type(self._fused) is FusedStep:
-            still = np.zeros((self.num_envs, 2))
             state = copy.deepcopy(self.state)
             self._fused(state, still, np.zeros_like(state.human_velocity), np.ones(self.num_envs, dtype=bool))
+        elif self._fused is None:
+            robot_velocity, _ = self.kinematics.apply(still, self.state.robot_heading, self.state.robot_v_pref)
+            ctx = self._context(robot_velocity)
+            self.reward_fn(ctx, np.asarray(self.termination(ctx), dtype=np.int8))
 
     def forget_planned(self) -> None:
         """The humans' next velocities are planned afresh (after the state was changed from outside)."""
@@ -195,9 +200,7 @@ class CrowdSimulator:
             raise ValueError(NONFINITE_ACTION)
         human_velocity = self.planned_human_velocity(running)
         robot_velocity, robot_heading = self.kinematics.apply(action, s.robot_heading, s.robot_v_pref)
-        ctx = step_context(dt, s.robot_position, robot_velocity, s.robot_radius, s.robot_goal, s.human_position,
-                           s.human_velocity, s.human_radius, s.human_active, s.human_group, s.time + dt,
-                           self.config.time_limit)
+        ctx = self._context(robot_velocity)
         outcome = np.asarray(self.termination(ctx), dtype=np.int8)
         if not everyone:
             outcome = (outcome * running).astype(np.int8)  # frozen envs report running
@@ -220,6 +223,13 @@ class CrowdSimulator:
             s.robot_position += robot_velocity * step_time[:, None]
             s.time += step_time
         return reward, outcome, terms, ctx.min_gap
+
+    def _context(self, robot_velocity: np.ndarray) -> StepContext:
+        """The step's geometry from the current state, the robot at `robot_velocity` (E, 2)."""
+        s, dt = self.state, self.time_step
+        return step_context(dt, s.robot_position, robot_velocity, s.robot_radius, s.robot_goal, s.human_position,
+                            s.human_velocity, s.human_radius, s.human_active, s.human_group, s.time + dt,
+                            self.config.time_limit)
 
     def _regoal(self, running: np.ndarray) -> None:
         s = self.state
