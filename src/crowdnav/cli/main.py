@@ -323,8 +323,8 @@ _startup_frozen = False
 def parse_args(argv: list[str] | None) -> argparse.Namespace:
     """The command line, parsed with the garbage collector paused: building the parser imports
     crowdnav and its libraries, long-lived objects that collections traced for nothing (0.06-0.07
-    s of a warm one-episode run, `benchmarks/gc_profile.py`); the first call then puts them out of its reach (`gc.freeze`) for
-    the rest of the process."""
+    s of a warm one-episode run, `benchmarks/gc_profile.py`); the first call then puts them out
+    of its reach (`gc.freeze`) for the rest of the process."""
     global _startup_frozen
     collecting = gc.isenabled()
     gc.disable()

@@ -83,9 +83,9 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
             that `set_config` can later switch to a larger crowd.
         fuse_humans: plan ORCA humans inside the step's kernel (`CrowdSimulator`'s option: fewer
             calls per step, a longer first compile; what the single `CrowdNavEnv` asks for).
-        threads: how many threads ORCA's humans may use on a large batch (`CrowdSimulator`'s
-            option; default one per CPU the process may use, at most OMP_NUM_THREADS); the same
-            episodes for any.
+        threads: how many threads the humans' model (ORCA, social force) may use on a large batch
+            (`CrowdSimulator`'s option; default one per CPU the process may use, at most
+            OMP_NUM_THREADS); the same episodes for any.
     """
 
     def __init__(self, num_envs: int = 8, preset: str = "crowdnav", config: SimConfig | None = None,

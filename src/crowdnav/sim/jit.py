@@ -58,7 +58,7 @@ def _quick_loading(dispatcher: CPUDispatcher) -> CPUDispatcher:
     cache = getattr(dispatcher, "_cache", None)
     if type(cache) is FunctionCache and all(hasattr(cache, name) for name in ("_load_overload", "_index_key",
                                                                               "_guard_against_spurious_io_errors")):
-        cache.__class__ = QuickLoadingCache  # a subclass adding no state: only the loading changes
+        cache.__class__ = QuickLoadingCache  # a subclass adding no state: only loading and keys change
     return dispatcher
 
 
