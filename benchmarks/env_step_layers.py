@@ -1,7 +1,9 @@
 """Where a single `CrowdNavEnv` step's time goes: the same episodes (5 ORCA humans, random lattice
 actions drawn up front, a new training episode whenever one ends) stepped through each layer in
 turn, from the simulator up to the Gymnasium env, so that the difference between two rows is
-the cost of a layer's own work; then some parts timed on their own. Rounds alternate the rows.
+the cost of a layer's own work (`CrowdNavEnv` steps in one kernel call, `crowdnav.envs.one_call_step`:
+its row through the VectorEnv's layers is the path that call replaces); then some parts timed on
+their own. Rounds alternate the rows.
 
     python benchmarks/env_step_layers.py [--steps 20000]
 """
@@ -68,6 +70,15 @@ def main() -> None:
         if terminated or truncated:
             env.reset()
 
+    layered = CrowdNavEnv()  # stepping through its one-env VectorEnv: the path before the one-call step
+    layered._one_call = None
+    layered.reset(seed=0)
+
+    def layered_env() -> None:
+        _, _, terminated, truncated, _ = layered.step(action())
+        if terminated or truncated:
+            layered.reset()
+
     running = np.ones(1, dtype=bool)
 
     def humans() -> None:
@@ -78,6 +89,7 @@ def main() -> None:
         "CrowdSimulator.step, with its resets": (simulator, args.steps),
         "CrowdNavVectorEnv.step (1 env), with its resets": (vector_env, args.steps),
         "CrowdNavEnv.step, with its resets": (gym_env, args.steps),
+        "CrowdNavEnv.step through the one-env VectorEnv's layers, with its resets": (layered_env, args.steps),
     })
     env.reset(seed=0)
     parts = interleaved({

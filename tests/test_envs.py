@@ -225,30 +225,66 @@ def test_padding_slots_are_zero_in_a_fresh_observation_the_state_never_sees():
     assert (state.human_position != 7.0).all()
 
 
-@pytest.mark.parametrize("preset", ["crowdnav", "mixed", "corridor"])
-def test_the_single_envs_one_call_kernels_play_what_the_vector_env_plays(preset):
-    # The single env plans ORCA humans inside the step's kernel and writes its observation in one
-    # kernel; a one-env VectorEnv steps through the separate kernels and NumPy: the same, bit for bit.
-    env = CrowdNavEnv(preset=preset)
-    vec = CrowdNavVectorEnv(num_envs=1, preset=preset, autoreset_mode=AutoresetMode.DISABLED)
-    assert isinstance(env.vector.observation, OneCallObservation) and env.vector.fuse_humans
+@pytest.mark.parametrize("preset, action_type", [("crowdnav", "discrete"), ("mixed", "discrete"),
+                                                 ("corridor", "discrete"), ("crowdnav", "continuous")])
+def test_the_single_envs_one_call_step_plays_what_the_vector_env_plays(preset, action_type):
+    # The single env steps in one kernel call (ORCA humans planned inside it, its observation
+    # written by it; the corridor's humans regoal after it); a one-env VectorEnv steps through the
+    # separate kernels and NumPy: the same, bit for bit, also in the steps after an episode ended.
+    env = CrowdNavEnv(preset=preset, action_type=action_type)
+    vec = CrowdNavVectorEnv(num_envs=1, preset=preset, action_type=action_type, autoreset_mode=AutoresetMode.DISABLED)
+    assert env._one_call is not None and isinstance(env.vector.observation, OneCallObservation)
     assert not isinstance(vec.observation, OneCallObservation) and not vec.fuse_humans
     rng = np.random.default_rng(3)
-    endings = set()
+    endings, goals_changed = set(), False
     for seed in range(500, 504):
         single, _ = env.reset(options={"episode_seed": seed})
         batch, _ = vec.reset(options={"episode_seeds": [seed]})
+        goals = env.sim.state.human_goal.copy()
+        after_end = 0
         for _ in range(300):
             assert single.keys() == batch.keys()
             for key in single:
                 assert single[key].dtype == batch[key].dtype, key
                 np.testing.assert_array_equal(single[key], batch[key][0], err_msg=key)
-            action = int(rng.integers(81))
+            previous = {key: value.copy() for key, value in single.items()}
+            action = int(rng.integers(81)) if action_type == "discrete" else rng.uniform(-1.2, 1.2, 2)
+            before = single
             single, reward, terminated, truncated, info = env.step(action)
             batch, rewards, terminateds, truncateds, infos = vec.step(np.array([action]))
             assert (reward, terminated, truncated) == (rewards[0], terminateds[0], truncateds[0])
+            assert (type(reward), type(terminated), type(truncated)) == (float, bool, bool)
             assert {k: v for k, v in info.items() if k != "time"} == {k: v[0] for k, v in infos.items()}
-            if terminated or truncated:
+            assert info["time"] == vec.state.time[0] == env.sim.state.time[0]
+            for key in before:  # each step's observation is arrays of its own
+                np.testing.assert_array_equal(before[key], previous[key], err_msg=key)
+            goals_changed |= (env.sim.state.human_goal != goals).any()
+            np.testing.assert_array_equal(env.sim.state.human_goal, vec.state.human_goal)
+            if after_end:
+                assert (reward, info["outcome"]) == (0.0, "running")
+                after_end += 1
+            elif terminated or truncated:
                 endings.add(info["outcome"])
+                after_end = 1
+            if after_end > 3:
                 break
-    assert endings  # every episode ended within its steps
+        assert after_end > 3  # the episode ended within its steps, and was frozen after
+    assert endings
+    assert goals_changed == (preset == "corridor")  # only the corridor's humans take new goals
+
+
+def test_the_single_env_steps_through_the_vector_env_where_the_one_call_step_does_not_apply():
+    # Privileged observations and social force humans: the one-env VectorEnv's step, the same numbers.
+    for kwargs in ({"privileged": True}, {"preset": "group_crossing"}):
+        env = CrowdNavEnv(**kwargs)
+        vec = CrowdNavVectorEnv(num_envs=1, autoreset_mode=AutoresetMode.DISABLED, **kwargs)
+        assert env._one_call is None
+        single, _ = env.reset(options={"episode_seed": 7})
+        batch, _ = vec.reset(options={"episode_seeds": [7]})
+        for action in [5, 20, 40, 60] * 3:
+            single, reward, terminated, truncated, info = env.step(action)
+            batch, rewards, terminateds, truncateds, infos = vec.step(np.array([action]))
+            for key in single:
+                np.testing.assert_array_equal(single[key], batch[key][0], err_msg=key)
+            assert (reward, terminated, truncated, info["outcome"]) == (rewards[0], terminateds[0], truncateds[0],
+                                                                       infos["outcome"][0])

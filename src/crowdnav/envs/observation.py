@@ -112,7 +112,7 @@ class DefaultObservation:
 
 
 class OneCallObservation(DefaultObservation):
-    """DefaultObservation's fields written by one kernel (`_fill_layout`) instead of ten NumPy calls,
+    """DefaultObservation's fields written by one kernel (`fill_layout`) instead of ten NumPy calls,
     which bound a lone env's observation. Compiling the kernel costs a first run about 0.4 s, so
     only `CrowdNavEnv` builds its observations so (`tests/test_envs.py` asserts them equal)."""
 
@@ -120,14 +120,14 @@ class OneCallObservation(DefaultObservation):
         e, n = s.human_position.shape[:2]
         robot, humans = np.empty((e, len(ROBOT_FIELDS))), np.empty((e, n, len(HUMAN_FIELDS)))
         mask, group = np.empty((e, n), dtype=np.int8), np.empty((e, n), dtype=np.int64)
-        _fill_layout(s.robot_position, s.robot_velocity, s.robot_radius, s.robot_goal, s.robot_v_pref, s.robot_heading,
+        fill_layout(s.robot_position, s.robot_velocity, s.robot_radius, s.robot_goal, s.robot_v_pref, s.robot_heading,
                      s.human_position, s.human_velocity, s.human_radius, s.human_group, s.human_active, robot, humans,
                      mask, group)
         return {"robot": robot, "humans": humans, "human_mask": mask, "human_group": group}
 
 
 @kernel
-def _fill_layout(robot_position, robot_velocity, robot_radius, robot_goal, robot_v_pref, robot_heading,
+def fill_layout(robot_position, robot_velocity, robot_radius, robot_goal, robot_v_pref, robot_heading,
                  human_position, human_velocity, human_radius, human_group, human_mask, robot, humans, mask, group):
     """`layout`'s fields, for `OneCallObservation`."""
     for b in range(robot.shape[0]):

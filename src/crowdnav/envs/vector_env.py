@@ -157,6 +157,12 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
         self.episode_seeds[...] = snapshot["episode_seeds"]
 
     @property
+    def ended(self) -> np.ndarray:
+        """The envs (E,) whose episode ended and has not restarted: what a caller that steps the
+        kernels itself (`crowdnav.envs.one_call_step`) reads and sets in place."""
+        return self._ended
+
+    @property
     def state(self) -> WorldState:
         """The simulator's world state (read it; stepping is the env's job)."""
         return self.sim.state

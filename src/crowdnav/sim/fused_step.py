@@ -22,6 +22,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
 from crowdnav.sim.collision import step_geometry
 from crowdnav.sim.humans.orca import ORCAHumans, fill_agents
@@ -34,6 +35,7 @@ from crowdnav.sim.state import WorldState
 from crowdnav.sim.termination import TIME_EPS, CrowdNavTermination
 
 NONFINITE_ACTION = "robot action contains NaN or inf"
+REWARD_TERMS = ("success", "collision", "discomfort")  # CrowdNavReward's terms, rows 1-3 of a fused kernel's floats
 
 
 class FusedStep:
@@ -78,7 +80,7 @@ def _results(valid: bool, floats: np.ndarray, outcome: np.ndarray, flags: np.nda
     """What a fused kernel's outputs mean, as the general step returns them."""
     if not valid:
         raise ValueError(NONFINITE_ACTION)
-    terms = {"success": floats[1], "collision": floats[2], "discomfort": floats[3]}
+    terms = dict(zip(REWARD_TERMS, floats[1:4]))
     return floats[0], outcome, flags[0], flags[1], floats[4], terms
 
 
@@ -92,7 +94,7 @@ class FusedORCAStep(FusedStep):
         super().__init__(reward, time_step, time_limit)
         p = humans.params
         # The kernel's constants in one array (numba unboxes every argument of every call).
-        self._constants = np.array([p.radius_margin, p.neighbor_dist, p.max_neighbors, p.time_horizon,
+        self.constants = np.array([p.radius_margin, p.neighbor_dist, p.max_neighbors, p.time_horizon,
                                     p.time_horizon_obst, *self._rule_args], dtype=np.float64)
 
     def step_planning(self, state: WorldState, action: np.ndarray, planned: np.ndarray, stale: np.ndarray,
@@ -106,7 +108,7 @@ class FusedORCAStep(FusedStep):
         valid = fused_orca_kernel(s.human_position, s.human_velocity, s.human_radius, s.human_v_pref, s.human_active,
                                   s.human_goal, s.robot_position, s.robot_velocity, s.robot_radius, s.robot_v_pref,
                                   s.robot_visible, s.robot_goal, s.robot_heading, s.time, planned, stale, running,
-                                  action, motion_heading(action), self._constants, *walls, *search, end_table(),
+                                  action, motion_heading(action), self.constants, *walls, *search, end_table(),
                                   floats, outcome, flags)
         return _results(valid, floats, outcome, flags)
 
@@ -190,9 +192,28 @@ def fused_orca_kernel(human_position, human_velocity, human_radius, human_v_pref
                       robot_position, robot_velocity, robot_radius, robot_v_pref, robot_visible, robot_goal,
                       robot_heading, time, planned, stale, running, action, heading, constants, o_point, o_dir,
                       o_next, o_prev, o_convex, o_count, use_grid, bounded_scan, ends, floats, outcome, flags):
-    """`FusedORCAStep.step_planning`: ORCAHumans.velocities for the stale running envs into `planned`
-    (zero for inactive humans, as the simulator masks them), then `fused_kernel`. `constants` holds
-    ORCA's parameters, then `FusedStep`'s rule arguments."""
+    """`FusedORCAStep.step_planning`: `fused_orca_step` called from Python."""
+    return fused_orca_step(human_position, human_velocity, human_radius, human_v_pref, human_active, human_goal,
+                           robot_position, robot_velocity, robot_radius, robot_v_pref, robot_visible, robot_goal,
+                           robot_heading, time, planned, stale, running, action, heading, constants,
+                           (o_point, o_dir, o_next, o_prev, o_convex, o_count), (use_grid, bounded_scan), ends, floats,
+                           outcome, flags)
+
+
+# Inlined into its callers (numba's IR), not linked: a linked function's code is optimised and
+# generated again in each caller, which made a first `CrowdNavEnv` step compile about 1.7 s longer.
+# (At most 30 arguments: CPython passes more as *args, which numba's inlining refuses.)
+@njit(cache=True, inline="always")
+def fused_orca_step(human_position, human_velocity, human_radius, human_v_pref, human_active, human_goal,
+                    robot_position, robot_velocity, robot_radius, robot_v_pref, robot_visible, robot_goal,
+                    robot_heading, time, planned, stale, running, action, heading, constants, walls, search, ends,
+                    floats, outcome, flags):
+    """ORCAHumans.velocities for the stale running envs into `planned` (zero for inactive humans, as
+    the simulator masks them), then `fused_kernel`; `stale` is then set where the step ran.
+    `constants` holds ORCA's parameters, then `FusedStep`'s rule arguments; `walls` and `search`
+    are `kernel_options`'s."""
+    o_point, o_dir, o_next, o_prev, o_convex, o_count = walls
+    use_grid, bounded_scan = search
     radius_margin, neighbor_dist, max_neighbors = constants[0], constants[1], np.int64(constants[2])
     time_horizon, time_horizon_obst, time_step, timeout_at = constants[3], constants[4], constants[5], constants[6]
     success_reward, collision_reward, discomfort_dist, discomfort_scale = constants[7:11]

@@ -153,6 +153,14 @@ class CrowdSimulator:
             ctx = self._context(robot_velocity)
             self.reward_fn(ctx, np.asarray(self.termination(ctx), dtype=np.int8))
 
+    def fused_planning(self) -> tuple[FusedORCAStep, np.ndarray, np.ndarray] | None:
+        """For a caller that calls the FusedORCAStep's kernel itself (`crowdnav.envs.one_call_step`):
+        the step, the humans' planned velocities (E, N, 2) and the envs where they are stale (E,), both
+        for it to update in place (and `regoal` to call after it); None where steps go another way."""
+        if isinstance(self._fused, FusedORCAStep):
+            return self._fused, self._planned, self._stale
+        return None
+
     def forget_planned(self) -> None:
         """The humans' next velocities are planned afresh (after the state was changed from outside)."""
         self._stale[:] = True
@@ -188,8 +196,7 @@ class CrowdSimulator:
                 reward, outcome, terms, min_gap = self._general_step(action, running)
                 result = StepResult(reward, outcome, *episode_end(outcome), min_gap, terms)
             self._stale |= running  # (the planned velocities of the envs that did not run stay valid)
-        if self.config.humans_regoal:
-            self._regoal(running)
+        self.regoal(running)
         return result
 
     def _general_step(self, action: np.ndarray, running: np.ndarray):
@@ -231,7 +238,11 @@ class CrowdSimulator:
                             s.human_velocity, s.human_radius, s.human_active, s.human_group, s.time + dt,
                             self.config.time_limit)
 
-    def _regoal(self, running: np.ndarray) -> None:
+    def regoal(self, running: np.ndarray) -> None:
+        """After a step of the `running` envs (E,): where the config has humans take new goals
+        (`humans_regoal`), a human who reached its goal gets one from the scenario."""
+        if not self.config.humans_regoal:
+            return
         s = self.state
         arrived = s.human_active & running[:, None] & (
             np.hypot(*np.moveaxis(s.human_position - s.human_goal, -1, 0)) < s.human_radius)
