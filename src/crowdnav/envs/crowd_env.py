@@ -78,9 +78,10 @@ class CrowdNavEnv(gym.Env):
             options["episode_seeds"] = [options.pop("episode_seed")]
         elif "case" not in options:
             options["episode_seeds"] = [self.vector.episode_seed_from(self.np_random)]
-        obs, _ = self.vector.reset(options=options)
+        self.vector.start_episodes(options=options)
         self.episode_seed = int(self.vector.episode_seeds[0])
-        return unbatch(obs, 0), {"episode_seed": self.episode_seed}
+        obs = unbatch(self.vector.observe(), 0) if self._one_call is None else self._one_call.observe()
+        return obs, {"episode_seed": self.episode_seed}
 
     def step(self, action: Any):
         velocity, heading = self._robot_action(action)

@@ -16,6 +16,7 @@ from typing import NamedTuple, Protocol
 
 import numpy as np
 from gymnasium import spaces
+from numba import njit
 
 from crowdnav.sim.groups import reduce_groups
 from crowdnav.sim.jit import kernel
@@ -120,15 +121,26 @@ class OneCallObservation(DefaultObservation):
         e, n = s.human_position.shape[:2]
         robot, humans = np.empty((e, len(ROBOT_FIELDS))), np.empty((e, n, len(HUMAN_FIELDS)))
         mask, group = np.empty((e, n), dtype=np.int8), np.empty((e, n), dtype=np.int64)
-        fill_layout(s.robot_position, s.robot_velocity, s.robot_radius, s.robot_goal, s.robot_v_pref, s.robot_heading,
-                     s.human_position, s.human_velocity, s.human_radius, s.human_group, s.human_active, robot, humans,
-                     mask, group)
+        fill_layout_kernel(s.robot_position, s.robot_velocity, s.robot_radius, s.robot_goal, s.robot_v_pref,
+                           s.robot_heading, s.human_position, s.human_velocity, s.human_radius, s.human_group,
+                           s.human_active, robot, humans, mask, group)
         return {"robot": robot, "humans": humans, "human_mask": mask, "human_group": group}
 
 
 @kernel
+def fill_layout_kernel(robot_position, robot_velocity, robot_radius, robot_goal, robot_v_pref, robot_heading,
+                       human_position, human_velocity, human_radius, human_group, human_mask, robot, humans, mask,
+                       group):
+    """`fill_layout` called from Python."""
+    fill_layout(robot_position, robot_velocity, robot_radius, robot_goal, robot_v_pref, robot_heading, human_position,
+                human_velocity, human_radius, human_group, human_mask, robot, humans, mask, group)
+
+
+# Inlined into the kernels calling it (`crowdnav.envs.one_call_step`'s too), not linked: linked, its
+# code would be compiled once more for each.
+@njit(cache=True, inline="always")
 def fill_layout(robot_position, robot_velocity, robot_radius, robot_goal, robot_v_pref, robot_heading,
-                 human_position, human_velocity, human_radius, human_group, human_mask, robot, humans, mask, group):
+                human_position, human_velocity, human_radius, human_group, human_mask, robot, humans, mask, group):
     """`layout`'s fields, for `OneCallObservation`."""
     for b in range(robot.shape[0]):
         robot[b, 0], robot[b, 1] = robot_position[b, 0], robot_position[b, 1]

@@ -174,6 +174,12 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
         return obs
 
     def reset(self, *, seed: int | Sequence[int] | None = None, options: dict[str, Any] | None = None):
+        infos = self.start_episodes(seed=seed, options=options)
+        return self.observe(), infos
+
+    def start_episodes(self, *, seed: int | Sequence[int] | None = None,
+                       options: dict[str, Any] | None = None) -> dict[str, np.ndarray]:
+        """`reset` without the observation, for a caller that builds its own (`CrowdNavEnv`): the infos."""
         options = dict(options or {})
         if seed is not None:
             self._seed_rng = np.random.default_rng(seed if isinstance(seed, (int, np.integer)) else list(seed))
@@ -185,7 +191,7 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
         self.sim.reset(seeds, envs)
         self.episode_seeds[envs] = seeds
         self._ended[envs] = False
-        return self.observe(), {"episode_seed": self.episode_seeds.copy()}
+        return {"episode_seed": self.episode_seeds.copy()}
 
     def robot_actions(self, actions: np.ndarray) -> np.ndarray:
         """The robot actions (E, 2) in the kinematics' units of `actions` from the action space."""

@@ -52,7 +52,7 @@ class FusedStep:
                  ) -> StepArrays:
         """Advance the `running` envs of `state` in place, the humans at `human_velocity` (E, N, 2)."""
         s = state
-        floats, outcome, flags = _outputs(s.num_envs)
+        floats, outcome, flags = step_outputs(s.num_envs)
         valid = fused_kernel(s.human_position, s.human_velocity, s.human_radius, s.human_active, s.robot_position,
                              s.robot_velocity, s.robot_radius, s.robot_v_pref, s.robot_goal, s.robot_heading, s.time,
                              human_velocity, running, action, motion_heading(action), *self._rule_args, end_table(),
@@ -64,7 +64,7 @@ class FusedStep:
 StepArrays = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, np.ndarray]]
 
 
-def _outputs(num_envs: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def step_outputs(num_envs: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """A fused kernel's output arrays: floats (5, E) reward, its three terms, min_gap; outcome (E,);
     flags (2, E) terminated, truncated."""
     return np.empty((5, num_envs)), np.empty(num_envs, dtype=np.int8), np.empty((2, num_envs), dtype=np.bool_)
@@ -104,7 +104,7 @@ class FusedORCAStep(FusedStep):
         where the step ran. Both are updated in place."""
         s = state
         walls, search = kernel_options(s.obstacles, s.human_position.shape[1] + 1, GRID_MIN_AGENTS, BOUNDED_MIN_AGENTS)
-        floats, outcome, flags = _outputs(s.human_position.shape[0])
+        floats, outcome, flags = step_outputs(s.human_position.shape[0])
         valid = fused_orca_kernel(s.human_position, s.human_velocity, s.human_radius, s.human_v_pref, s.human_active,
                                   s.human_goal, s.robot_position, s.robot_velocity, s.robot_radius, s.robot_v_pref,
                                   s.robot_visible, s.robot_goal, s.robot_heading, s.time, planned, stale, running,
@@ -131,7 +131,7 @@ def fused_kernel(human_position, human_velocity, human_radius, human_active, rob
                  ends, floats, outcome, flags):
     """The general step's arithmetic for the default robot components; see `FusedStep.__call__`.
 
-    Writes the outputs of `_outputs` (terminated and truncated looked up in the outcome table's
+    Writes the outputs of `step_outputs` (terminated and truncated looked up in the outcome table's
     `ends`, from `end_table`); a moving robot turns to `heading` (`motion_heading`). Returns
     False, having changed nothing, if the action of a running env is not finite.
     """
