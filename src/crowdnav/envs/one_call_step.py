@@ -3,8 +3,8 @@ components' step and the observation's fields (`one_call_kernel`).
 
 A single `CrowdNavEnv` step is bound by calls, not arithmetic: through its one-env VectorEnv it
 made two kernel calls and some forty small NumPy and Python operations around them (outputs,
-headings, StepResult, infos, the observation's batch and unbatching), three quarters of its time
-(`python benchmarks/env_step_layers.py`). `OneCallStep` does the same step with
+headings, StepResult, infos, the observation's batch and unbatching), half of its time
+(`python benchmarks/env_step_layers.py` times both paths). `OneCallStep` does the same step with
 `fused_orca_step` and `fill_layout` called from one kernel, writes the observation straight
 into one env's arrays and returns the step's numbers as Python scalars. It applies where the env
 steps through a `FusedORCAStep` and builds the `OneCallObservation` without privileged fields;

@@ -95,7 +95,7 @@ class FusedORCAStep(FusedStep):
         p = humans.params
         # The kernel's constants in one array (numba unboxes every argument of every call).
         self.constants = np.array([p.radius_margin, p.neighbor_dist, p.max_neighbors, p.time_horizon,
-                                    p.time_horizon_obst, *self._rule_args], dtype=np.float64)
+                                   p.time_horizon_obst, *self._rule_args], dtype=np.float64)
 
     def step_planning(self, state: WorldState, action: np.ndarray, planned: np.ndarray, stale: np.ndarray,
                       running: np.ndarray) -> StepArrays:
@@ -201,7 +201,7 @@ def fused_orca_kernel(human_position, human_velocity, human_radius, human_v_pref
 
 
 # Inlined into its callers (numba's IR), not linked: a linked function's code is optimised and
-# generated again in each caller, which made a first `CrowdNavEnv` step compile about 1.7 s longer.
+# generated again in each caller, which made a first `CrowdNavEnv` step compile about 1.8 s longer.
 # (At most 30 arguments: CPython passes more as *args, which numba's inlining refuses.)
 @njit(cache=True, inline="always")
 def fused_orca_step(human_position, human_velocity, human_radius, human_v_pref, human_active, human_goal,
