@@ -77,6 +77,11 @@ def layout(robot_position: np.ndarray, robot_velocity: np.ndarray, robot_radius:
     return {"robot": robot, "humans": humans, "human_mask": human_mask.astype(np.int8), "human_group": group}
 
 
+def wall_fields(walls: np.ndarray, wall_active: np.ndarray) -> dict[str, np.ndarray]:
+    """The "walls" (..., W, 4) and "wall_mask" (..., W) fields, inactive walls zeroed."""
+    return {"walls": np.where(wall_active[..., None], walls, 0.0), "wall_mask": wall_active.astype(np.int8)}
+
+
 def mask_space(n: int) -> spaces.Box:
     """0/1 flags of n slots (a Box, which unlike MultiBinary also allows n = 0: a crowd of none)."""
     return spaces.Box(0, 1, (n,), np.int8)
@@ -101,8 +106,7 @@ class DefaultObservation:
         s = state
         obs = self.layout(s)
         if s.walls.shape[1]:
-            obs["walls"] = np.where(s.wall_active[..., None], s.walls, 0.0)
-            obs["wall_mask"] = s.wall_active.astype(np.int8)
+            obs.update(wall_fields(s.walls, s.wall_active))
         return obs
 
     def layout(self, s: WorldState) -> dict[str, np.ndarray]:

@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from crowdnav.envs.observation import HUMAN_FIELDS, ROBOT_FIELDS, OneCallObservation, fill_layout
+from crowdnav.envs.observation import HUMAN_FIELDS, ROBOT_FIELDS, OneCallObservation, fill_layout, wall_fields
 from crowdnav.envs.vector_env import CrowdNavVectorEnv
 from crowdnav.sim.fused_step import NONFINITE_ACTION, REWARD_TERMS, fused_orca_step, step_outputs
 from crowdnav.sim.humans.orca_kernel import BOUNDED_MIN_AGENTS, GRID_MIN_AGENTS, kernel_options
@@ -76,8 +76,7 @@ class OneCallStep:
             sim.regoal(running)
         obs = {"robot": robot, "humans": humans, "human_mask": mask, "human_group": group}
         if s.walls.shape[1]:  # (as DefaultObservation.observe)
-            obs["walls"] = np.where(s.wall_active[0, :, None], s.walls[0], 0.0)
-            obs["wall_mask"] = s.wall_active[0].astype(np.int8)
+            obs.update(wall_fields(s.walls[0], s.wall_active[0]))
         return obs, *numbers
 
 
