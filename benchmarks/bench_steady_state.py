@@ -6,7 +6,8 @@ chunks; the table gives min / median / max over the chunks (µs per env-step) an
 the medians. Random lattice actions, ORCA humans, circle crossing (5 humans on CrowdNav's 4 m
 circle; 50 on a 20 m circle), and social force humans in walking groups (`group_strict`: 10
 humans in 3 groups, and the crowd-size study's 50 in 15 on a 14 m circle), whose batched resets
-are `GroupCrossing.sample_batch`; the VectorEnv on its default threads unless `--threads N`
+are `GroupCrossing.sample_batch`, and CrowdNav's square crossing (`SquareCrossing.sample_batch`);
+the VectorEnv on its default threads unless `--threads N`
 (`bench_env_threads.py` compares thread counts in one run).
 
     python benchmarks/bench_steady_state.py [--chunks 30] [--threads N] [--settings HUMANS ...]
@@ -32,6 +33,7 @@ SETTINGS = {  # humans: (preset, overrides)
     "50": ("crowdnav", {"scenario.num_humans": 50, "scenario.circle_radius": 20.0}),
     "10 in 3 groups (group_strict)": ("group_strict", {}),
     "50 in 15 groups (group_strict)": ("group_strict", STUDY_50),
+    "5 on a square (square_crossing)": ("square_crossing", {}),
 }
 
 

@@ -83,6 +83,35 @@ def test_the_batched_kernel_draws_the_episodes_of_the_python_scenario(humans, ra
                                                               "human_v_pref"))
 
 
+@pytest.mark.parametrize(("humans", "randomize", "square_width"), [(5, False, 10.0), (5, True, 10.0), (12, True, 6.0),
+                                                                 (12, False, 4.5)])
+def test_the_batched_square_kernel_draws_the_episodes_of_the_python_scenario(humans, randomize, square_width):
+    """SquareCrossing.sample_batch (numba) against sample_episode on SquareCrossing.sample: the same
+    starts, goals and attributes, generators left in the same state; the densest setting also
+    redraws scenes whose first draw could not place everyone."""
+    config = load_preset("square_crossing", {"scenario.num_humans": humans, "scenario.randomize_attributes": randomize,
+                                             "scenario.square_width": square_width})
+    scenario = make_scenario(config.scenario, config.robot)
+    draws = []
+    sample = scenario.sample
+    scenario.sample = lambda rng: draws.append(rng) or sample(rng)  # counts sample_episode's draws of a scene
+    assert_batch_draws_the_python_episodes(scenario, config, ("human_position", "human_goal", "human_radius",
+                                                              "human_v_pref"))
+    assert (len(draws) > 300) == (square_width == 4.5)  # 300 test seeds; redraws only in the densest setting
+
+
+def test_a_square_crowd_that_cannot_fit_gets_a_clear_error_and_keeps_its_generator():
+    config = load_preset("square_crossing", {"scenario.num_humans": 60, "scenario.square_width": 3.0})
+    scenario = make_scenario(config.scenario, config.robot)
+    rng = np.random.default_rng(0)
+    state = rng.bit_generator.state
+    with pytest.raises(PlacementError, match="could not place a square crosser in any of the scene's redraws"):
+        scenario.sample_batch([rng])
+    assert rng.bit_generator.state == state
+    with pytest.raises(PlacementError, match="too crowded"):
+        sample_episode(scenario, np.random.default_rng(0))
+
+
 def assert_batch_draws_the_python_episodes(scenario, config, fields: tuple[str, ...]):
     """`scenario.sample_batch` of 300 test seeds' generators against `sample_episode` of each: the
     same `fields` and robot start, and generators left in exactly the same state."""

@@ -65,12 +65,18 @@ class CircleCrossing:
         sample_circle_crossings(words, n, c.circle_radius, c.randomize_attributes, c.human_radius, c.human_v_pref,
                                 c.spawn_clearance, self.robot.radius, MAX_ATTEMPTS, RESTART_BUDGET, position, radius,
                                 v_pref, ok)
+        return self._batch_starts(rngs, words, ok, "a circle crosser", position, -position, radius, v_pref)
+
+    def _batch_starts(self, rngs: list[np.random.Generator], words: np.ndarray, ok: np.ndarray, what: str,
+                      position: np.ndarray, goal: np.ndarray, radius: np.ndarray, v_pref: np.ndarray) -> EpisodeStarts:
+        """A batch kernel's scenes as EpisodeStarts, each generator put at its advanced state `words`
+        (K, 4); raises, leaving the generators as they were, where a crowd did not fit (`ok`)."""
         if not ok.all():
-            raise crowded_error("a circle crosser", redrawn=True)
+            raise crowded_error(what, redrawn=True)
         for rng, w in zip(rngs, words):
             write_state(rng, w)
-        r = c.circle_radius
-        return EpisodeStarts(position, -position, radius, v_pref, robot_position=np.array([0.0, -r]),
+        r = self.config.circle_radius
+        return EpisodeStarts(position, goal, radius, v_pref, robot_position=np.array([0.0, -r]),
                              robot_goal=np.array([0.0, r]), robot_radius=self.robot.radius,
                              robot_v_pref=self.robot.v_pref, robot_heading=np.pi / 2)
 
