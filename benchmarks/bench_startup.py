@@ -37,6 +37,7 @@ from common import host_speed, machine
 EVALUATE = ["crowdnav", "evaluate", "--policy", "orca", "--quiet"]
 CORRIDOR = EVALUATE + ["--preset", "corridor", "--episodes", "1"]
 GROUPS = EVALUATE + ["--preset", "group_strict"]  # walking groups, social force
+SQUARE = EVALUATE + ["--preset", "square_crossing", "--episodes", "1"]
 FIRST_STEP = "from crowdnav.envs import CrowdNavEnv; env = CrowdNavEnv(); env.reset(seed=0); env.step(0)"
 OUT = "{out}"  # a fresh directory for each run
 SERIAL = {"CROWDNAV_COMPILE_AHEAD": "0"}  # no forked child compiling the policy's kernels
@@ -52,6 +53,7 @@ RUNS = {  # the command, whether numba's cache starts empty, and its environment
     "`evaluate --policy orca --preset group_strict` (groups), 500 test episodes, warm cache": (GROUPS, False, {}),
     "`evaluate --policy orca --preset group_strict` (groups), 1 episode, empty cache":
         (GROUPS + ["--episodes", "1"], True, {}),
+    "`evaluate --policy orca --preset square_crossing`, 1 episode, empty cache": (SQUARE, True, {}),
     "a first `CrowdNavEnv` reset and step, empty cache": ([sys.executable, "-c", FIRST_STEP], True, {}),
     "a first `CrowdNavEnv` reset and step, warm cache": ([sys.executable, "-c", FIRST_STEP], False, {}),
 }
