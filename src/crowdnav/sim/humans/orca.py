@@ -8,8 +8,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from crowdnav.sim.humans.orca_kernel import AgentArrays, solve
-from crowdnav.sim.jit import helper
+from crowdnav.sim.jit import helper, kernel
 from crowdnav.sim.state import WorldState
+
+# From this many agents in a batch on, a kernel writes ORCA's agent arrays (`fill_agents_kernel`,
+# about 2x faster than `write_agents`' NumPy: 91 against 191 µs at 1024 envs of 5 humans); smaller
+# batches (evaluate's 100 envs of CrowdNav's 5 humans) keep NumPy, so a first run compiles no
+# kernel for it.
+FILL_KERNEL_MIN_AGENTS = 2048
 
 
 @dataclass(frozen=True)
@@ -38,15 +44,21 @@ class ORCAHumans:
     def velocities(self, state: WorldState, time_step: float, running: np.ndarray) -> np.ndarray:
         p, s, o = self.params, state, state.obstacles
         agents = self._agents.get(s.num_envs, s.max_humans + 1)
-        write_agents(s, running, p.radius_margin, agents)
+        if s.num_envs * (s.max_humans + 1) >= FILL_KERNEL_MIN_AGENTS:
+            fill_agents_kernel(s.human_position, s.human_velocity, s.human_radius, s.human_v_pref, s.human_active,
+                               s.human_goal, s.robot_position, s.robot_velocity, s.robot_radius, s.robot_v_pref,
+                               s.robot_visible, running, p.radius_margin, *agents)
+        else:
+            write_agents(s, running, p.radius_margin, agents)
         out = solve(agents, o, p.neighbor_dist, p.max_neighbors, p.time_horizon,
                     p.time_horizon_obst, time_step, self.threads)
         return out[:, :-1]
 
 
 def write_agents(state: WorldState, running: np.ndarray, radius_margin: float, agents: tuple[np.ndarray, ...]) -> None:
-    """`fill_agents` in NumPy into `agents` (from `AgentArrays`), for batches: the same values, and
-    one kernel less for a first run to compile (0.3 s) for under 1 µs per env-step at 50 humans."""
+    """`fill_agents` in NumPy into `agents` (from `AgentArrays`), for batches under
+    FILL_KERNEL_MIN_AGENTS agents: the same values, and one kernel less for a first run to compile
+    (0.3 s)."""
     s, n = state, state.max_humans
     position, velocity, radius, max_speed, pref, compute, observable = agents
     position[:, :n], position[:, n] = s.human_position, s.robot_position
@@ -59,6 +71,16 @@ def write_agents(state: WorldState, running: np.ndarray, radius_margin: float, a
     max_speed[:, :n], max_speed[:, n] = s.human_v_pref, s.robot_v_pref
     compute[:, :n], compute[:, n] = s.human_active & running[:, None], False
     observable[:, :n], observable[:, n] = s.human_active, s.robot_visible
+
+
+@kernel
+def fill_agents_kernel(human_position, human_velocity, human_radius, human_v_pref, human_active, human_goal,
+                       robot_position, robot_velocity, robot_radius, robot_v_pref, robot_visible, running,
+                       radius_margin, position, velocity, radius, max_speed, pref, compute, observable):
+    """`fill_agents` called from Python (`ORCAHumans.velocities` on large batches)."""
+    fill_agents(human_position, human_velocity, human_radius, human_v_pref, human_active, human_goal,
+                robot_position, robot_velocity, robot_radius, robot_v_pref, robot_visible, running, radius_margin,
+                position, velocity, radius, max_speed, pref, compute, observable)
 
 
 @helper
