@@ -1,5 +1,5 @@
 """ORCA's agent arrays written by NumPy (`write_agents`) and by a kernel (`fill_agents_kernel`,
-what `ORCAHumans` uses from `FILL_KERNEL_MIN_AGENTS` agents on), in one run.
+what `ORCAHumans` uses from `FILL_KERNEL_MIN_ENVS` envs on), in one run.
 
 Two VectorEnvs of the same setting (ORCA humans, 1024 envs: 5 on CrowdNav's 4 m circle, 50 on a
 20 m one) step the same random lattice actions, autoresets included, one with each fill; their
@@ -27,7 +27,7 @@ from crowdnav.sim.humans.orca_kernel import AgentArrays
 
 SETTINGS = {"5": {"scenario.num_humans": 5}, "50": {"scenario.num_humans": 50, "scenario.circle_radius": 20.0}}
 ENVS = 1024
-KERNEL, NUMPY = orca.FILL_KERNEL_MIN_AGENTS, 10**12  # thresholds: the kernel from 2048 agents on, or never
+KERNEL, NUMPY = orca.FILL_KERNEL_MIN_ENVS, 10**12  # thresholds: the kernel from 512 envs on, or never
 
 
 def steady_state(overrides: dict, chunks: int) -> tuple[list[list[float]], bool]:
@@ -39,13 +39,13 @@ def steady_state(overrides: dict, chunks: int) -> tuple[list[list[float]], bool]
         vec.reset(seed=0)
     for chunk in range(chunks + 2):  # the first two: warm-up
         for k, (vec, rng, threshold) in enumerate(zip(vecs, rngs, (KERNEL, NUMPY))):
-            orca.FILL_KERNEL_MIN_AGENTS = threshold
+            orca.FILL_KERNEL_MIN_ENVS = threshold
             start = time.perf_counter()
             for _ in range(50):
                 vec.step(rng.integers(0, 81, ENVS))
             if chunk >= 2:
                 times[k].append((time.perf_counter() - start) / (50 * ENVS) * 1e6)
-    orca.FILL_KERNEL_MIN_AGENTS = KERNEL
+    orca.FILL_KERNEL_MIN_ENVS = KERNEL
     same = all(np.array_equal(getattr(vecs[0].sim.state, name), getattr(vecs[1].sim.state, name))
                for name in ("human_position", "human_velocity", "robot_position", "time"))
     return times, same

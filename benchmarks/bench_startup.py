@@ -38,6 +38,7 @@ EVALUATE = ["crowdnav", "evaluate", "--policy", "orca", "--quiet"]
 CORRIDOR = EVALUATE + ["--preset", "corridor", "--episodes", "1"]
 GROUPS = EVALUATE + ["--preset", "group_strict"]  # walking groups, social force
 SQUARE = EVALUATE + ["--preset", "square_crossing", "--episodes", "1"]
+DENSE = EVALUATE + ["--humans", "50", "--set", "scenario.circle_radius=20", "--episodes", "100"]  # 5100 agents a batch
 FIRST_STEP = "from crowdnav.envs import CrowdNavEnv; env = CrowdNavEnv(); env.reset(seed=0); env.step(0)"
 OUT = "{out}"  # a fresh directory for each run
 SERIAL = {"CROWDNAV_COMPILE_AHEAD": "0"}  # no forked child compiling the policy's kernels
@@ -54,6 +55,7 @@ RUNS = {  # the command, whether numba's cache starts empty, and its environment
     "`evaluate --policy orca --preset group_strict` (groups), 1 episode, empty cache":
         (GROUPS + ["--episodes", "1"], True, {}),
     "`evaluate --policy orca --preset square_crossing`, 1 episode, empty cache": (SQUARE, True, {}),
+    "`evaluate --policy orca --humans 50` (20 m circle), 100 episodes, empty cache": (DENSE, True, {}),
     "a first `CrowdNavEnv` reset and step, empty cache": ([sys.executable, "-c", FIRST_STEP], True, {}),
     "a first `CrowdNavEnv` reset and step, warm cache": ([sys.executable, "-c", FIRST_STEP], False, {}),
 }

@@ -101,7 +101,7 @@ def test_a_nonfinite_action_is_refused_and_changes_nothing(components, fuse_huma
 
 
 def test_a_large_batch_writes_orcas_agents_in_a_kernel_exactly_as_numpy_does(monkeypatch):
-    # 512 envs of the mixed crowd (0-5 humans: padding) are 3072 agents, over FILL_KERNEL_MIN_AGENTS:
+    # 512 envs of the mixed crowd (0-5 humans: padding), a batch of FILL_KERNEL_MIN_ENVS:
     # ORCAHumans fills its agent arrays with `fill_agents_kernel`; below, with `write_agents`.
     import crowdnav.sim.humans.orca as orca
     from crowdnav.sim.humans.orca_kernel import AgentArrays
@@ -113,7 +113,7 @@ def test_a_large_batch_writes_orcas_agents_in_a_kernel_exactly_as_numpy_does(mon
     for _ in range(5):
         sim.step(rng.uniform(-1, 1, (envs, 2)))
     s, running = sim.state, rng.random(envs) > 0.3
-    assert envs * (s.max_humans + 1) >= orca.FILL_KERNEL_MIN_AGENTS and not s.human_active.all()
+    assert envs >= orca.FILL_KERNEL_MIN_ENVS and not s.human_active.all()
     by_numpy, by_kernel = AgentArrays().get(envs, s.max_humans + 1), AgentArrays().get(envs, s.max_humans + 1)
     orca.write_agents(s, running, 0.01, by_numpy)
     orca.fill_agents_kernel(s.human_position, s.human_velocity, s.human_radius, s.human_v_pref, s.human_active,
@@ -125,5 +125,5 @@ def test_a_large_batch_writes_orcas_agents_in_a_kernel_exactly_as_numpy_does(mon
     with monkeypatch.context() as patch:
         patch.setattr(orca, "write_agents", None)  # (the large batch must not call it)
         with_kernel = humans.velocities(s, sim.time_step, running)
-    monkeypatch.setattr(orca, "FILL_KERNEL_MIN_AGENTS", 10**9)
+    monkeypatch.setattr(orca, "FILL_KERNEL_MIN_ENVS", 10**9)
     np.testing.assert_array_equal(humans.velocities(s, sim.time_step, running), with_kernel)

@@ -6,16 +6,17 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from crowdnav.sim.humans.orca_kernel import AgentArrays, solve
-from crowdnav.sim.jit import helper, kernel
+from crowdnav.sim.jit import kernel
 from crowdnav.sim.state import WorldState
 
-# From this many agents in a batch on, a kernel writes ORCA's agent arrays (`fill_agents_kernel`,
-# about 2x faster than `write_agents`' NumPy: 91 against 191 µs at 1024 envs of 5 humans); smaller
-# batches (evaluate's 100 envs of CrowdNav's 5 humans) keep NumPy, so a first run compiles no
-# kernel for it.
-FILL_KERNEL_MIN_AGENTS = 2048
+# From this many envs in a batch on (training batches), a kernel writes ORCA's agent arrays
+# (`fill_agents_kernel`: 1.5-2x faster than `write_agents`' NumPy, `benchmarks/bench_agent_fill.py`);
+# smaller ones (evaluate's 100 envs) keep NumPy, so that their first run compiles nothing more
+# (compiling the kernel made a first 50-human evaluation about 0.6 s longer: BENCHMARKS.md).
+FILL_KERNEL_MIN_ENVS = 512
 
 
 @dataclass(frozen=True)
@@ -44,7 +45,7 @@ class ORCAHumans:
     def velocities(self, state: WorldState, time_step: float, running: np.ndarray) -> np.ndarray:
         p, s, o = self.params, state, state.obstacles
         agents = self._agents.get(s.num_envs, s.max_humans + 1)
-        if s.num_envs * (s.max_humans + 1) >= FILL_KERNEL_MIN_AGENTS:
+        if s.num_envs >= FILL_KERNEL_MIN_ENVS:
             fill_agents_kernel(s.human_position, s.human_velocity, s.human_radius, s.human_v_pref, s.human_active,
                                s.human_goal, s.robot_position, s.robot_velocity, s.robot_radius, s.robot_v_pref,
                                s.robot_visible, running, p.radius_margin, *agents)
@@ -57,8 +58,7 @@ class ORCAHumans:
 
 def write_agents(state: WorldState, running: np.ndarray, radius_margin: float, agents: tuple[np.ndarray, ...]) -> None:
     """`fill_agents` in NumPy into `agents` (from `AgentArrays`), for batches under
-    FILL_KERNEL_MIN_AGENTS agents: the same values, and one kernel less for a first run to compile
-    (0.3 s)."""
+    FILL_KERNEL_MIN_ENVS envs: the same values, and one kernel less for a first run to compile."""
     s, n = state, state.max_humans
     position, velocity, radius, max_speed, pref, compute, observable = agents
     position[:, :n], position[:, n] = s.human_position, s.robot_position
@@ -83,7 +83,8 @@ def fill_agents_kernel(human_position, human_velocity, human_radius, human_v_pre
                 position, velocity, radius, max_speed, pref, compute, observable)
 
 
-@helper
+# Inlined into its kernels (numba's IR), not linked: linked, its code is compiled once more in each.
+@njit(cache=True, inline="always")
 def fill_agents(human_position, human_velocity, human_radius, human_v_pref, human_active, human_goal,
                  robot_position, robot_velocity, robot_radius, robot_v_pref, robot_visible, running,
                  radius_margin, position, velocity, radius, max_speed, pref, compute, observable):
