@@ -1,12 +1,13 @@
 """Issue 14's ratios against the original CrowdNav (vita-epfl/CrowdNav), measured in one run,
 for a machine where the original is installed.
 
-Needs the original's packages importable (`crowd_sim`, `crowd_nav`: `pip install -e` its
-checkout, with python-rvo2 and the `gym` it was written for) and `--crowdnav` naming that
-checkout (its `crowd_nav/configs/env.config`, and `crowd_nav/test.py` for the whole-process
-row). Neither is on the package registries, so this script has not run on the development
-machine; where the original is missing it says so and exits 2, and BENCHMARKS.md labels the
-original's figures as reference figures.
+Needs the original's packages importable (`crowd_sim`, `crowd_nav`: its checkout on the path,
+e.g. a `.pth` file in the environment's site-packages naming it, with python-rvo2 and a `gym`
+of its time, 0.17, whose `make` adds no wrappers) and `--crowdnav` naming that checkout (its
+`crowd_nav/configs/env.config`, and `crowd_nav/test.py` for the whole-process row). Neither is
+on the package registries; BENCHMARKS.md says how the development machine got them (a
+reconstruction checked against the original's published ORCA run). Where the original is
+missing the script says so and exits 2.
 
 Each row alternates the two implementations round by round (min / median / max over rounds) and
 gives the ratio of the medians (above 1: crowdnav is faster):
@@ -15,7 +16,8 @@ gives the ratio of the medians (above 1: crowdnav is faster):
 3. the whole process `python test.py --policy orca` (500 test cases) against `crowdnav evaluate
    --policy orca --quiet`;
 4. the original's env step against our VectorEnv's per-env step (1024 envs, 5 humans, steady
-   state with autoresets): the original steps its envs one by one.
+   state with autoresets, alternating with row 1's runs): the original steps its envs one by
+   one.
 
     python benchmarks/bench_vs_crowdnav.py --crowdnav PATH/TO/CrowdNav [--rounds 7]
 """
@@ -25,6 +27,7 @@ from __future__ import annotations
 import argparse
 import configparser
 import itertools
+import os
 import statistics
 import subprocess
 import sys
@@ -33,8 +36,7 @@ from pathlib import Path
 from typing import Callable
 
 import numpy as np
-from bench_steady_state import vector_env
-from common import machine
+from common import host_speed, machine
 from gymnasium.vector import AutoresetMode
 
 from crowdnav.envs import CrowdNavEnv, CrowdNavVectorEnv
@@ -42,6 +44,8 @@ from crowdnav.policies.orca_robot import ORCARobot
 
 STEPS_PER_ROUND = 2000
 DECISIONS_PER_ROUND = 2000
+VECTOR_ENVS = 1024
+VECTOR_STEPS_PER_ROUND = 20
 
 
 def refuse(message: str) -> None:
@@ -87,7 +91,8 @@ def rounds(runs: dict[str, Callable[[], float]], count: int) -> dict[str, list[f
 
 def row(name: str, unit: str, theirs: list[float], ours: list[float]) -> str:
     spread = [f"{min(t):.2f} / {statistics.median(t):.2f} / {max(t):.2f}" for t in (theirs, ours)]
-    return f"| {name} ({unit}) | {spread[0]} | {spread[1]} | {statistics.median(theirs) / statistics.median(ours):.2f} |"
+    ratio = statistics.median(theirs) / statistics.median(ours)
+    return f"| {name} ({unit}) | {spread[0]} | {spread[1]} | {ratio:.2f} |"
 
 
 def main() -> None:
@@ -96,6 +101,8 @@ def main() -> None:
     parser.add_argument("--rounds", type=int, default=7)
     args = parser.parse_args()
     their_env, their_robot, ActionXY = original(args.crowdnav.resolve())
+    print(f"{machine()}, load average {os.getloadavg()[0]:.2f}, {host_speed()} before the runs; "
+          f"the original CrowdNav at {args.crowdnav}", flush=True)
     our_env = CrowdNavEnv()
     lattice = our_env.vector.actions  # (81, 2) velocities, the same for both
     actions = np.random.default_rng(0).integers(len(lattice), size=STEPS_PER_ROUND).tolist()
@@ -122,7 +129,19 @@ def main() -> None:
                 our_env.reset(options={"split": "test", "case": next(case) % test_cases})
         return (time.perf_counter() - start) / len(actions) * 1e6
 
-    steps = rounds({"theirs": their_steps, "ours": our_steps}, args.rounds)
+    vector = CrowdNavVectorEnv(num_envs=VECTOR_ENVS)  # autoresets: the steady state
+    vector.reset(seed=0)
+    vector_actions = np.random.default_rng(0).integers(len(lattice), size=(VECTOR_STEPS_PER_ROUND, VECTOR_ENVS))
+    for step_actions in vector_actions:  # warm-up: episodes end at different times, as in a long run
+        vector.step(step_actions)
+
+    def vector_steps() -> float:
+        start = time.perf_counter()
+        for step_actions in vector_actions:
+            vector.step(step_actions)
+        return (time.perf_counter() - start) / vector_actions.size * 1e6
+
+    steps = rounds({"theirs": their_steps, "ours": our_steps, "vector": vector_steps}, args.rounds)
 
     their_ob = their_env.reset("test", 0)
     decision_env = CrowdNavVectorEnv(1, action_type="continuous", autoreset_mode=AutoresetMode.DISABLED)
@@ -152,16 +171,15 @@ def main() -> None:
         "ours": process([str(Path(sys.executable).with_name("crowdnav")), "evaluate", "--policy", "orca", "--quiet"]),
     }, args.rounds)
 
-    batched = vector_env(5, 1024, True, 200, args.rounds)
-
-    print(f"{machine()}; the original CrowdNav at {args.crowdnav}")
+    print(f"load average {os.getloadavg()[0]:.2f}, {host_speed()} after the runs")
     print("| measure | CrowdNav | crowdnav | CrowdNav / crowdnav |")
     print("|---|---|---|---|")
     print(row("single env step, 5 ORCA humans", "µs", steps["theirs"], steps["ours"]))
     print(row("ORCA robot decision, 5 humans", "µs", decisions["theirs"], decisions["ours"]))
     print(row("whole process, `evaluate --policy orca`, 500 test episodes", "s", processes["theirs"],
               processes["ours"]))
-    print(row("their env step / our VectorEnv per env-step, 1024 envs, 5 humans", "µs", steps["theirs"], batched))
+    print(row(f"their env step / our VectorEnv per env-step, {VECTOR_ENVS} envs, 5 humans", "µs", steps["theirs"],
+              steps["vector"]))
 
 
 if __name__ == "__main__":

@@ -513,11 +513,15 @@ def solve(agents: tuple[np.ndarray, ...], obstacles: ObstacleArrays, neighbor_di
     """New velocities (E, A, 2) of the computed agents among `agents` (from `AgentArrays`), zero
     for the others, with the walls of `obstacles`; on up to `threads` threads for large batches
     (`crowdnav.sim.env_threads`: the same velocities)."""
-    out = np.zeros_like(agents[0])
+    out = np.zeros(agents[0].shape)
     num_envs, num_agents = out.shape[0], out.shape[1]
     walls, search = kernel_options(obstacles, num_agents, GRID_MIN_AGENTS, BOUNDED_MIN_AGENTS)
     params = (float(neighbor_dist), int(max_neighbors), float(time_horizon), float(time_horizon_obst),
               float(time_step))
+
+    if threads <= 1:  # the whole batch in one call: slicing eight arrays costs more than one robot's ORCA
+        orca_kernel(*agents, *params, *walls, out, *search)
+        return out
 
     def envs(first: int, end: int) -> None:
         chunk = slice(first, end)
