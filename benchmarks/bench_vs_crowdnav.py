@@ -14,7 +14,9 @@ gives the ratio of the medians (above 1: crowdnav is faster):
 1. one env step, 5 ORCA humans, the same random lattice velocities, test cases in order;
 2. one ORCA robot decision among 5 humans on test case 0's start;
 3. the whole process `python test.py --policy orca` (500 test cases) against `crowdnav evaluate
-   --policy orca --quiet`;
+   --policy orca --quiet`; then on 1 test case (the original's env.config with test_size = 1)
+   against `--episodes 1`, with numba's cache warm and empty (a fresh NUMBA_CACHE_DIR per run:
+   a first run on a new machine; the original compiles nothing);
 4. the original's env step against our VectorEnv's per-env step (1024 envs, 5 humans, steady
    state with autoresets, alternating with row 1's runs): the original steps its envs one by
    one.
@@ -31,6 +33,7 @@ import os
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 from typing import Callable
@@ -159,17 +162,31 @@ def main() -> None:
     decisions = rounds({"theirs": timed(lambda: their_robot.act(their_ob)),
                         "ours": timed(lambda: our_robot.act(our_ob))}, args.rounds)
 
-    def process(command: list[str], cwd: Path | None = None) -> Callable[[], float]:
+    def process(command: list[str], cwd: Path | None = None, empty_cache: bool = False) -> Callable[[], float]:
         def run() -> float:
-            start = time.perf_counter()
-            subprocess.run(command, cwd=cwd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-            return time.perf_counter() - start
+            with tempfile.TemporaryDirectory() as cache:
+                env = dict(os.environ, NUMBA_CACHE_DIR=cache) if empty_cache else None
+                start = time.perf_counter()
+                subprocess.run(command, cwd=cwd, env=env, check=True, stdout=subprocess.DEVNULL,
+                               stderr=subprocess.DEVNULL)
+                return time.perf_counter() - start
         return run
 
-    processes = rounds({
-        "theirs": process([sys.executable, "test.py", "--policy", "orca"], cwd=args.crowdnav / "crowd_nav"),
-        "ours": process([str(Path(sys.executable).with_name("crowdnav")), "evaluate", "--policy", "orca", "--quiet"]),
-    }, args.rounds)
+    their_test = [sys.executable, "test.py", "--policy", "orca"]
+    our_evaluate = [str(Path(sys.executable).with_name("crowdnav")), "evaluate", "--policy", "orca", "--quiet"]
+    their_dir = args.crowdnav / "crowd_nav"
+    processes = rounds({"theirs": process(their_test, their_dir), "ours": process(our_evaluate)}, args.rounds)
+    with tempfile.TemporaryDirectory() as scratch:
+        one_case = Path(scratch) / "env.config"  # the original's env.config with test_size = 1
+        config = configparser.RawConfigParser()
+        config.read(their_dir / "configs" / "env.config")
+        config.set("env", "test_size", "1")
+        with one_case.open("w") as file:
+            config.write(file)
+        their_one = process(their_test + ["--env_config", str(one_case)], their_dir)
+        one_episode = rounds({"theirs": their_one, "ours": process(our_evaluate + ["--episodes", "1"])}, args.rounds)
+        first_run = rounds({"theirs": their_one,
+                            "ours": process(our_evaluate + ["--episodes", "1"], empty_cache=True)}, args.rounds)
 
     print(f"load average {os.getloadavg()[0]:.2f}, {host_speed()} after the runs")
     print("| measure | CrowdNav | crowdnav | CrowdNav / crowdnav |")
@@ -178,6 +195,8 @@ def main() -> None:
     print(row("ORCA robot decision, 5 humans", "µs", decisions["theirs"], decisions["ours"]))
     print(row("whole process, `evaluate --policy orca`, 500 test episodes", "s", processes["theirs"],
               processes["ours"]))
+    print(row("whole process, 1 episode", "s", one_episode["theirs"], one_episode["ours"]))
+    print(row("whole process, 1 episode, ours on an empty numba cache", "s", first_run["theirs"], first_run["ours"]))
     print(row(f"their env step / our VectorEnv per env-step, {VECTOR_ENVS} envs, 5 humans", "µs", steps["theirs"],
               steps["vector"]))
 

@@ -519,7 +519,7 @@ def solve(agents: tuple[np.ndarray, ...], obstacles: ObstacleArrays, neighbor_di
     params = (float(neighbor_dist), int(max_neighbors), float(time_horizon), float(time_horizon_obst),
               float(time_step))
 
-    if threads <= 1:  # the whole batch in one call: slicing eight arrays costs more than one robot's ORCA
+    if threads <= 1:  # the whole batch in one call: slicing eight arrays costs as much as one robot's ORCA
         orca_kernel(*agents, *params, *walls, out, *search)
         return out
 
