@@ -7,7 +7,18 @@ of its time, 0.17, whose `make` adds no wrappers) and `--crowdnav` naming that c
 `crowd_nav/configs/env.config`, and `crowd_nav/test.py` for the whole-process row). Neither is
 on the package registries; BENCHMARKS.md says how the development machine got them (a
 reconstruction checked against the original's published ORCA run). Where the original is
-missing the script says so and exits 2.
+missing the script says so and exits 2. With GitHub at hand, in a virtual environment that has
+crowdnav installed:
+
+    git clone https://github.com/vita-epfl/CrowdNav
+    git clone https://github.com/sybrenstuvel/Python-RVO2 && (cd Python-RVO2 && pip install cython
+        && python setup.py build && python setup.py install)
+    pip install gym==0.17.3 matplotlib
+    echo "$PWD/CrowdNav" > "$(python -c 'import site; print(site.getsitepackages()[0])')/crowdnav_original.pth"
+
+(not `pip install -e CrowdNav`: the original's setup.py may register a distribution named
+crowdnav, as ours is; Python-RVO2's build needs CMake.) `cd CrowdNav/crowd_nav && python test.py
+--policy orca` should then print success 0.43, collision 0.57, nav time 10.86.
 
 Each row alternates the two implementations round by round (min / median / max over rounds) and
 gives the ratio of the medians (above 1: crowdnav is faster):
@@ -65,8 +76,8 @@ def original(crowdnav: Path):
         from crowd_sim.envs.utils.action import ActionXY
         from crowd_sim.envs.utils.robot import Robot
     except ImportError as error:
-        refuse(f"the original CrowdNav is not importable ({error}); install its checkout with "
-               "`pip install -e PATH/TO/CrowdNav` and python-rvo2 first")
+        refuse(f"the original CrowdNav is not importable ({error}); put its checkout on the path, "
+               "with python-rvo2 and gym 0.17.3 installed (see this script's docstring)")
     config_file = crowdnav / "crowd_nav" / "configs" / "env.config"
     if not config_file.is_file():
         refuse(f"no {config_file}: --crowdnav must name the original's checkout")
