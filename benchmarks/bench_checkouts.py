@@ -1,11 +1,12 @@
-"""A speed change measured in one run: the steady-state steps of `bench_steady_state.py` timed
-for two checkouts of crowdnav (e.g. `git clone . /tmp/base && git -C /tmp/base checkout OLD`),
-alternating round by round, each round a fresh process importing that checkout's `src/`.
+"""A speed change measured in one run: the steady-state steps of `bench_steady_state.py` and one
+ORCA robot decision timed for two checkouts of crowdnav (e.g. `git clone . /tmp/base && git -C
+/tmp/base checkout OLD`), alternating round by round, each round a fresh process importing that
+checkout's `src/`.
 
     python benchmarks/bench_checkouts.py /tmp/base . [--rounds 6] [--chunks 10]
 
-Prints each checkout's min / median / max over rounds of the per-round medians (µs per env-step)
-and the ratio of the medians (above 1: the second checkout is faster).
+Prints each checkout's min / median / max over rounds of the per-round medians and the ratio of
+the medians (above 1: the second checkout is faster).
 """
 
 from __future__ import annotations
@@ -22,12 +23,32 @@ from common import machine
 
 HERE = Path(__file__).resolve().parent
 ROUND = """
-import json, statistics, sys
+import json, statistics, sys, time
 sys.path.insert(0, {here!r})
 from bench_steady_state import single_env, vector_env
+from gymnasium.vector import AutoresetMode
+from crowdnav.envs import CrowdNavVectorEnv
+from crowdnav.policies.orca_robot import ORCARobot
+from crowdnav.sim.env_threads import default_threads
+
+def orca_decisions(chunks, calls=2000):  # one ORCA robot decision on test case 0's start, µs per call
+    env = CrowdNavVectorEnv(1, action_type="continuous", autoreset_mode=AutoresetMode.DISABLED)
+    obs, _ = env.reset(options={{"split": "test", "cases": [0]}})
+    robot = ORCARobot(env.config.time_step)
+    robot.act(obs)
+    times = []
+    for _ in range(chunks):
+        start = time.perf_counter()
+        for _ in range(calls):
+            robot.act(obs)
+        times.append((time.perf_counter() - start) / calls * 1e6)
+    return times
+
 chunks = {chunks}
-print(json.dumps({{"Env, 5 humans": statistics.median(single_env(5, 500, chunks)),
-                  "VectorEnv 1024, 50 humans": statistics.median(vector_env(50, 1024, True, 100, chunks))}}))
+print(json.dumps({{"Env, 5 humans (µs per env-step)": statistics.median(single_env("5", 500, chunks)),
+                  "VectorEnv 1024, 50 humans (µs per env-step)":
+                      statistics.median(vector_env("50", 1024, True, 100, chunks, default_threads())),
+                  "ORCA robot decision, 5 humans (µs)": statistics.median(orca_decisions(chunks))}}))
 """
 
 
@@ -60,7 +81,7 @@ def main() -> None:
     for name in times[0]:
         a, b = times[0][name], times[1][name]
         spread = [f"{min(v):.2f} / {statistics.median(v):.2f} / {max(v):.2f}" for v in (a, b)]
-        print(f"| {name} (µs per env-step) | {spread[0]} | {spread[1]} | {statistics.median(a) / statistics.median(b):.2f} |")
+        print(f"| {name} | {spread[0]} | {spread[1]} | {statistics.median(a) / statistics.median(b):.2f} |")
 
 
 if __name__ == "__main__":
