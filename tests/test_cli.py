@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import gc
 import json
+import os
 import subprocess
 import sys
 
@@ -266,6 +267,42 @@ def test_version_and_python_dash_m():
 
     proc = subprocess.run([sys.executable, "-m", "crowdnav", "--version"], capture_output=True, text=True)
     assert proc.returncode == 0 and proc.stdout.strip() == f"crowdnav {crowdnav.__version__}"
+
+
+COMMAND_WITH_AN_EXIT_HANDLER_AND_THREADS = """
+import atexit, sys, threading, time
+from concurrent.futures import ThreadPoolExecutor
+from crowdnav.cli.main import run
+marker = sys.argv[1]
+atexit.register(lambda: open(marker + ".handler", "w").close())
+def late():
+    time.sleep(0.3)
+    open(marker + ".thread", "w").close()
+threading.Thread(target=late).start()
+pool = ThreadPoolExecutor(2)  # kept and never shut down: idle workers, as env_threads keeps its pools
+pool.submit(time.sleep, 0.01)
+sys.argv = ["crowdnav", *sys.argv[2:]]
+run()
+"""
+
+
+@pytest.mark.parametrize("argv, status", [(["--episodes", "2"], 0), (["--safety-space", "-1"], 2)])
+def test_the_command_skips_the_teardown_but_loses_nothing(tmp_path, argv, status):
+    """`run` (the `crowdnav` command) leaves through os._exit: its status stays, a piped stdout gets
+    every line, the exit handlers run and other threads finish first, a thread pool's idle workers
+    stopped."""
+    marker = str(tmp_path / "marker")
+    command = ["evaluate", "--policy", "orca", "--out", str(tmp_path / "run"), *argv]
+    proc = subprocess.run([sys.executable, "-c", COMMAND_WITH_AN_EXIT_HANDLER_AND_THREADS, marker, *command],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == status, proc.stderr
+    assert os.path.exists(marker + ".handler") and os.path.exists(marker + ".thread")
+    if status == 0:
+        lines = proc.stdout.splitlines()
+        assert lines[-2].split() == ["episodes", "2"] and lines[-1].startswith("wrote ")
+        assert json.loads((tmp_path / "run" / "summary.json").read_text())["episodes"] == 2
+    else:
+        assert "--safety-space must be non-negative" in proc.stderr and not proc.stdout
 
 
 @pytest.mark.parametrize("argv, message", [

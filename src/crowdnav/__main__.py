@@ -1,7 +1,5 @@
 """`python -m crowdnav`: the crowdnav command."""
 
-import sys
+from crowdnav.cli.main import run
 
-from crowdnav.cli.main import main
-
-sys.exit(main())
+run()

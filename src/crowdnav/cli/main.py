@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import argparse
+import atexit
 import gc
 import logging
 import os
 import sys
+import threading
 from pathlib import Path
 
 import numpy as np
@@ -350,5 +352,27 @@ def main(argv: list[str] | None = None) -> int:
         return _fail(f"{err.filename or 'file'}: {err.strerror}" if err.strerror else str(err))
 
 
+def run() -> None:
+    """The `crowdnav` command: `main`, then, once it has returned, the interpreter's exit without
+    its teardown. Everything a command makes is written and closed by then; what the teardown has
+    left to do is free memory, and freeing the kernels a first run compiled took it 0.15 s
+    (`python benchmarks/bench_exit.py`). The rest of an exit stays, in its order: threading's exit
+    hooks and the other threads joined (a thread pool's workers), the exit handlers (Ray's
+    shutdown, logging's flush), stdout and stderr flushed. An exception leaves the normal way."""
+    status = main()
+    shutdown_threads = getattr(threading, "_shutdown", None)  # (CPython's; elsewhere the normal exit)
+    run_exit_handlers = getattr(atexit, "_run_exitfuncs", None)
+    if shutdown_threads is None or run_exit_handlers is None:
+        sys.exit(status)
+    shutdown_threads()
+    run_exit_handlers()
+    try:
+        sys.stdout.flush()
+        sys.stderr.flush()
+    except (OSError, ValueError):  # (a closed pipe: the normal exit's status for it)
+        status = status or 120
+    os._exit(status)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    run()
