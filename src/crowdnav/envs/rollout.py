@@ -71,26 +71,29 @@ def rollout_env(config: SimConfig, num_envs: int, policy: Actor, components: Com
 
 
 def compile_policy(env: CrowdNavVectorEnv, policy: Actor, seeds: Sequence[int]) -> None:
-    """One throwaway decision and one plan of the humans' velocities, so that the policy's and the
-    human model's kernels compile (a forked child's work): on the scene before a reset, so that
-    they compile while the parent's reset compiles the sampler and `compile_step` the step's
-    kernels, or, where walls choose ORCA's code, on the first episodes' scenes."""
+    """One plan of the humans' velocities and one throwaway decision, so that the human model's
+    kernels compile, then the policy's (a forked child's work): on the scene before a reset, or,
+    where walls choose ORCA's code, on the first episodes' scenes. The human model's come first:
+    with ORCA humans they are ORCA itself, the ORCA robot's long compile, while the parent compiles
+    the step's kernels (`compile_step`) and the robot's own (its first decision, whose ORCA call
+    waits for this child: `crowdnav.sim.compile_ahead.wait_for_child`)."""
     if env.sim.scenario.max_walls:
         env.reset(options={"episode_seeds": list(seeds)})
+    env.sim.planned_human_velocity()
     policy.act(env.observe())
-    env.sim.planned_human_velocity()  # (for ORCA humans, the kernel the ORCA robot just compiled)
 
 
 def run_batch(env: CrowdNavVectorEnv, policy: Actor, seeds: Sequence[int], max_steps: int,
               record_decisions: bool = False) -> list[EpisodeRecord]:
     """Play len(seeds) == env.num_envs episodes to their end (or max_steps) and record them (with
     the policy's decisions if `record_decisions` and it offers `decide`)."""
-    # A first run: the policy's kernels compile in a forked child while this process compiles the env's.
+    # A first run: the human model's and policy's kernels compile in a forked child while this
+    # process compiles the step's and the policy's first decision; the child is waited for before
+    # the first step (whose human model it compiled).
     child = in_child(lambda: compile_policy(env, policy, seeds), first_run_sign=fused_kernel)
     obs, _ = env.reset(options={"episode_seeds": list(seeds)})
     if child is not None:
         env.sim.compile_step()
-        child.wait()
     s = env.state
     num_envs = env.num_envs
     running = np.ones(num_envs, dtype=bool)
@@ -103,6 +106,9 @@ def run_batch(env: CrowdNavVectorEnv, policy: Actor, seeds: Sequence[int], max_s
         if not running.any():
             break
         action, decision = decide(policy, obs, record_decisions)
+        if child is not None:
+            child.wait()
+            child = None
         if decision is not None:
             values.append(decision.value)
             attention.append(per_human(decision, s))
@@ -120,6 +126,8 @@ def run_batch(env: CrowdNavVectorEnv, policy: Actor, seeds: Sequence[int], max_s
         end_step[done] = step + 1
         final[done] = result.outcome[done]
         running &= ~done
+    if child is not None:  # (no step was played)
+        child.wait()
     records = []
     robot_pos, robot_vel, robot_heading = np.array(robot_pos), np.array(robot_vel), np.array(robot_heading)
     human_pos, human_vel = np.array(human_pos), np.array(human_vel)

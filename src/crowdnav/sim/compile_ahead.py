@@ -1,7 +1,10 @@
 """A first run on a new machine compiles its numba kernels one after another: seconds of one core
 while the other idles. `in_child(work)` runs `work` in a forked child whose compiles land in
 numba's disk cache while the parent compiles other kernels; when the parent then calls a kernel
-the child compiled, numba loads it from the cache instead of compiling it again.
+the child compiled, numba loads it from the cache instead of compiling it again. The parent waits
+for the child (`Child.wait`) before it calls such a kernel: where it calls one from a path that
+also compiles its own kernels (the ORCA robot's decision: its agent fill here, ORCA in the child),
+the caller of the child's kernel waits (`wait_for_child`, in ORCA's `solve`).
 
 The child is a copy of the parent: nothing it does reaches the parent except the cache files, so
 `work` may run a policy on a throwaway observation; the child exits without returning (its
@@ -28,6 +31,7 @@ if TYPE_CHECKING:  # (the command line imports this module before it knows wheth
 
 _enabled = False
 _forked = False
+_running: Child | None = None  # the child started and not waited for yet
 WAIT_LIMIT_S = 60.0  # a child that takes longer is killed; the parent then compiles what is left
 
 
@@ -55,8 +59,15 @@ class Child:
 
     def __init__(self, pid: int) -> None:
         self.pid = pid
+        self.ended = False
 
     def wait(self) -> None:
+        global _running
+        if _running is self:
+            _running = None
+        if self.ended:
+            return
+        self.ended = True
         deadline = time.monotonic() + WAIT_LIMIT_S
         while os.waitpid(self.pid, os.WNOHANG) == (0, 0):
             if time.monotonic() > deadline:
@@ -66,10 +77,18 @@ class Child:
             time.sleep(0.005)
 
 
+def wait_for_child() -> None:
+    """Wait for the child started by `in_child`, if one is still running: for a caller about to call
+    a kernel that the child compiles first (ORCA's `solve`), so that the kernel loads from what the
+    child wrote instead of compiling a second time here."""
+    if _running is not None:
+        _running.wait()
+
+
 def in_child(work: Callable[[], object], first_run_sign: Dispatcher) -> Child | None:
     """Start `work` in a forked child where the module docstring allows it, else None (the caller
     then compiles everything itself, as it would without this module)."""
-    global _forked
+    global _forked, _running
     if _forked or not (_enabled and hasattr(os, "fork") and sys.platform == "linux" and "torch" not in sys.modules
                        and never_compiled(first_run_sign)):
         return None
@@ -78,7 +97,8 @@ def in_child(work: Callable[[], object], first_run_sign: Dispatcher) -> Child | 
     sys.stderr.flush()
     pid = os.fork()
     if pid:
-        return Child(pid)
+        _running = Child(pid)
+        return _running
     try:  # the child: compile quietly, never return into the parent's code
         null = os.open(os.devnull, os.O_WRONLY)
         os.dup2(null, 1)

@@ -20,6 +20,7 @@ from typing import NamedTuple, Sequence
 
 import numpy as np
 
+from crowdnav.sim.compile_ahead import never_compiled
 from crowdnav.sim.config import SimConfig
 from crowdnav.sim.env_threads import resolve_threads
 from crowdnav.sim.fused_step import NONFINITE_ACTION, FusedORCAStep, FusedStep, fused_step_for
@@ -32,6 +33,13 @@ from crowdnav.sim.scenarios.base import sample_episode
 from crowdnav.sim.state import WorldState, empty_state, load_episode, load_episodes, rebuild_obstacles
 from crowdnav.sim.step_context import StepContext, step_context
 from crowdnav.sim.termination import TERMINATIONS, Termination
+
+
+# A scenario's batch kernel (`sample_batch`) compiles once per machine, 1.2-1.7 s; until then a
+# simulator draws its scenes in Python (the same scenes, 0.25-8 ms each), as long as a reset and
+# all its resets so far stay within this many: a first run of a few episodes compiles no sampler,
+# and one that resets more compiles it once it has drawn about a tenth of that time in Python.
+PYTHON_SCENES = 64
 
 
 class StepResult(NamedTuple):
@@ -109,6 +117,7 @@ class CrowdSimulator:
         self.rngs = [np.random.default_rng(0) for _ in range(num_envs)]
         self._planned = np.zeros_like(self.state.human_velocity)  # humans' velocities for the next step
         self._stale = np.ones(num_envs, dtype=bool)  # envs whose _planned is out of date
+        self._python_scenes = 0  # scenes drawn in Python while the batch kernel was not compiled
 
     @property
     def fused(self) -> bool:
@@ -122,7 +131,7 @@ class CrowdSimulator:
             raise ValueError(f"got {len(seeds)} seeds for {len(env_ids)} envs")
         walled = [env for env in env_ids if self.state.wall_active[env].any()]  # walls to clear
         batched = getattr(self.scenario, "sample_batch", None)
-        if batched is not None and env_ids:
+        if batched is not None and env_ids and self._batch_pays(len(env_ids)):
             rngs = [np.random.default_rng(seed) for seed in seeds]
             load_episodes(self.state, np.array(env_ids), batched(rngs), self.config.robot.visible)
             for env, rng in zip(env_ids, rngs):
@@ -137,6 +146,18 @@ class CrowdSimulator:
         if walled:
             rebuild_obstacles(self.state, walled)
         self._stale[env_ids] = True
+
+    def _batch_pays(self, scenes: int) -> bool:
+        """Whether to draw `scenes` scenes by the scenario's batch kernel (see PYTHON_SCENES); a
+        scenario that does not name its kernel (`batch_kernel`) always does."""
+        if self._python_scenes < 0:  # (decided for good)
+            return True
+        kernel = getattr(self.scenario, "batch_kernel", None)
+        self._python_scenes += scenes
+        if kernel is None or self._python_scenes > PYTHON_SCENES or not never_compiled(kernel):
+            self._python_scenes = -1
+            return True
+        return False
 
     def compile_step(self) -> None:
         """Compile the step's kernels now, the robot standing still: the default components' fused

@@ -16,6 +16,7 @@ import math
 import numpy as np
 from numba import njit
 
+from crowdnav.sim.compile_ahead import wait_for_child
 from crowdnav.sim.env_threads import run_over_envs
 from crowdnav.sim.jit import helper, kernel
 from crowdnav.sim.obstacles import ObstacleArrays
@@ -513,6 +514,7 @@ def solve(agents: tuple[np.ndarray, ...], obstacles: ObstacleArrays, neighbor_di
     """New velocities (E, A, 2) of the computed agents among `agents` (from `AgentArrays`), zero
     for the others, with the walls of `obstacles`; on up to `threads` threads for large batches
     (`crowdnav.sim.env_threads`: the same velocities)."""
+    wait_for_child()  # (on a first run a forked child compiles this kernel: `crowdnav.envs.rollout.compile_policy`)
     out = np.zeros(agents[0].shape)
     num_envs, num_agents = out.shape[0], out.shape[1]
     walls, search = kernel_options(obstacles, num_agents, GRID_MIN_AGENTS, BOUNDED_MIN_AGENTS)
