@@ -1,5 +1,6 @@
-"""What a first run compiles: each kernel once, nothing for walls or large crowds it lacks, and on
-the command line the policy's kernels in a forked child (`crowdnav.sim.compile_ahead`).
+"""What a first run compiles: each kernel once, nothing for walls or large crowds it lacks, no
+sampler for a few scenes, and on the command line ORCA (the humans' and the ORCA robot's) in a
+forked child (`crowdnav.sim.compile_ahead`).
 
 Every extra numba specialisation (a literal argument, a branch for walls) costs a first run on a
 new machine about a second; these checks keep the default evaluation's compile small.
