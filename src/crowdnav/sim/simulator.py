@@ -35,10 +35,10 @@ from crowdnav.sim.step_context import StepContext, step_context
 from crowdnav.sim.termination import TERMINATIONS, Termination
 
 
-# A scenario's batch kernel (`sample_batch`) compiles once per machine, 1.2-1.7 s; until then a
-# simulator draws its scenes in Python (the same scenes, 0.25-8 ms each), as long as a reset and
-# all its resets so far stay within this many: a first run of a few episodes compiles no sampler,
-# and one that resets more compiles it once it has drawn about a tenth of that time in Python.
+# A scenario's batch kernel (`sample_batch`) compiles once per machine (1.2-1.4 s); until then a
+# simulator draws its scenes in Python (the same scenes, 0.24-7.9 ms each from 5 to 20 humans:
+# `benchmarks/bench_scene_sampling.py`) while a reset and all its resets so far stay within this
+# many: a first run of a few episodes compiles no sampler, a longer one compiles it after these.
 PYTHON_SCENES = 64
 
 
@@ -117,7 +117,7 @@ class CrowdSimulator:
         self.rngs = [np.random.default_rng(0) for _ in range(num_envs)]
         self._planned = np.zeros_like(self.state.human_velocity)  # humans' velocities for the next step
         self._stale = np.ones(num_envs, dtype=bool)  # envs whose _planned is out of date
-        self._python_scenes = 0  # scenes drawn in Python while the batch kernel was not compiled
+        self._python_scenes: int | None = 0  # drawn in Python so far; None once resets use the batch kernel
 
     @property
     def fused(self) -> bool:
@@ -150,12 +150,12 @@ class CrowdSimulator:
     def _batch_pays(self, scenes: int) -> bool:
         """Whether to draw `scenes` scenes by the scenario's batch kernel (see PYTHON_SCENES); a
         scenario that does not name its kernel (`batch_kernel`) always does."""
-        if self._python_scenes < 0:  # (decided for good)
+        if self._python_scenes is None:
             return True
         kernel = getattr(self.scenario, "batch_kernel", None)
         self._python_scenes += scenes
         if kernel is None or self._python_scenes > PYTHON_SCENES or not never_compiled(kernel):
-            self._python_scenes = -1
+            self._python_scenes = None  # for good: the kernel compiles (or loads) now
             return True
         return False
 
