@@ -13,13 +13,12 @@ from __future__ import annotations
 
 import argparse
 import os
-import statistics
 import subprocess
 import sys
 import tempfile
 import time
 
-from common import host_speed, machine, print_table
+from common import host_speed, machine, print_table, spread
 
 # The command, its return time printed, then the exit under test.
 SCRIPT = """
@@ -50,10 +49,6 @@ def timed(exit_mode: str, empty_cache: bool) -> tuple[float, float]:
     return ended - float(proc.stderr.strip().splitlines()[-1]), wall
 
 
-def spread(values: list[float]) -> str:
-    return " / ".join(f"{v:.3f}" for v in (min(values), statistics.median(values), max(values)))
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=7)
@@ -71,7 +66,7 @@ def main() -> None:
         for name, mode in EXITS.items():
             runs = results[mode, empty_cache]
             rows.append([f"1 episode, {'empty' if empty_cache else 'warm'} cache, {name}",
-                         spread([r[0] for r in runs]), spread([r[1] for r in runs])])
+                         spread([r[0] for r in runs], 3), spread([r[1] for r in runs], 3)])
     print_table("", ["`evaluate --policy orca`", "after the command, s", "whole process, s"], rows)
 
 

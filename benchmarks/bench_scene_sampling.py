@@ -19,7 +19,7 @@ import time
 
 import numpy as np
 
-from common import host_speed, machine, print_table
+from common import host_speed, machine, print_table, spread
 from crowdnav.presets import load_preset
 from crowdnav.sim.scenarios import make_scenario
 from crowdnav.sim.scenarios.base import sample_episode
@@ -38,10 +38,6 @@ start = time.perf_counter()
 scenario.sample_batch([np.random.default_rng(0)])
 print(time.perf_counter() - start)
 """
-
-
-def spread(values: list[float]) -> str:
-    return " / ".join(f"{v:.3f}" for v in (min(values), statistics.median(values), max(values)))
 
 
 def main() -> None:
@@ -64,7 +60,7 @@ def main() -> None:
             start = time.perf_counter()
             scenario.sample_batch([np.random.default_rng(seed) for seed in seeds])
             kernel.append(1e3 * (time.perf_counter() - start) / BATCH)
-        rows.append([f"{humans} humans, {radius:g} m circle", spread(python), spread(kernel),
+        rows.append([f"{humans} humans, {radius:g} m circle", spread(python, 3), spread(kernel, 3),
                      f"{statistics.median(python) / statistics.median(kernel):.1f}"])
     with tempfile.TemporaryDirectory() as cache:
         compiles = [float(subprocess.run([sys.executable, "-c", FIRST_COMPILE], capture_output=True, text=True,
@@ -73,7 +69,7 @@ def main() -> None:
     print(host_speed(), "after the runs")
     print_table("ms per scene", ["setting", "Python (sample_episode)", f"batch kernel ({BATCH} a call)", "ratio"],
                 rows)
-    print(f"\nthe batch kernel's first compile, empty cache (s): {spread(compiles)}")
+    print(f"\nthe batch kernel's first compile, empty cache (s): {spread(compiles, 3)}")
 
 
 if __name__ == "__main__":

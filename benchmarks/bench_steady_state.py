@@ -22,7 +22,7 @@ import time
 
 import numpy as np
 
-from common import host_speed, machine
+from common import host_speed, machine, spread
 from crowdnav.envs import CrowdNavEnv, CrowdNavVectorEnv
 from crowdnav.sim.env_threads import default_threads
 
@@ -74,10 +74,6 @@ def single_env(humans: str, warmup: int, chunks: int) -> list[float]:
     for _ in range(warmup):
         step()
     return chunk_times(step, 200, chunks, 1)
-
-
-def spread(values: list[float]) -> str:
-    return f"{min(values):.2f} / {statistics.median(values):.2f} / {max(values):.2f}"
 
 
 def main() -> None:

@@ -25,7 +25,7 @@ sys.path.insert(0, str(ROOT / "tests"))
 sys.path.insert(0, str(Path(__file__).parent))
 
 from browser import find_browser, launch  # noqa: E402
-from common import machine  # noqa: E402
+from common import machine, spread  # noqa: E402
 
 from crowdnav.cli.main import main as crowdnav  # noqa: E402
 from crowdnav.evaluation.runs import load_evaluation  # noqa: E402
@@ -41,10 +41,6 @@ return (performance.now() - t) / 100;"""
 SWITCH = """const t = performance.now();
 for (let i = 0; i < 40; i++) document.dispatchEvent(new KeyboardEvent('keydown', {key: i % 2 ? 'ArrowUp' : 'ArrowDown'}));
 return (performance.now() - t) / 40;"""
-
-
-def spread(values: list[float]) -> str:
-    return f"{min(values):.0f} / {statistics.median(values):.0f} / {max(values):.0f}"
 
 
 def main() -> None:
@@ -79,7 +75,7 @@ def main() -> None:
             switch = browser.execute_script(SWITCH)
         finally:
             browser.quit()
-        print(f"| {name} | {statistics.mean(steps) + 1:.0f} | {page.stat().st_size / 1e6:.2f} | {spread(first)} | {redraw:.2f} | {switch:.2f} |")
+        print(f"| {name} | {statistics.mean(steps) + 1:.0f} | {page.stat().st_size / 1e6:.2f} | {spread(first, 0)} | {redraw:.2f} | {switch:.2f} |")
 
 
 if __name__ == "__main__":

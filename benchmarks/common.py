@@ -70,6 +70,11 @@ def host_speed() -> str:
     return f"reference loop {1e3 * statistics.median(loops):.0f} ms, reference import {1e3 * statistics.median(imports):.0f} ms"
 
 
+def spread(values: list[float], digits: int = 2) -> str:
+    """min / median / max of `values`, the way the benchmarks report a spread."""
+    return " / ".join(f"{v:.{digits}f}" for v in (min(values), statistics.median(values), max(values)))
+
+
 def print_table(title: str, header: list[str], rows: list[list[str]]) -> None:
     widths = [max(len(str(x)) for x in col) for col in zip(header, *rows)]
     print(f"\n{title}")

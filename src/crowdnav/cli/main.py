@@ -355,7 +355,7 @@ def main(argv: list[str] | None = None) -> int:
 def run() -> None:
     """The `crowdnav` command: `main`, then, once it has returned, the interpreter's exit without
     its teardown. Everything a command makes is written and closed by then; what the teardown has
-    left to do is free memory, and freeing the kernels a first run compiled took it 0.2-0.3 s
+    left to do is free memory, and freeing the kernels a first run compiled took it up to 0.3 s
     (`python benchmarks/bench_exit.py`). The rest of an exit stays, in its order: threading's exit
     hooks and the other threads joined (a thread pool's workers), the exit handlers (Ray's
     shutdown, logging's flush), stdout and stderr flushed. An exception leaves the normal way."""
