@@ -1,15 +1,13 @@
 """Whole-process costs as a user meets them: `crowdnav evaluate --policy orca` on 500 test
 episodes (also with `--out`: writing their records) and on 1 episode with numba's cache warm, and
-on 1 episode on an empty cache (a first run on a new machine: every kernel compiles, the policy's
-in a forked child, `crowdnav.sim.compile_ahead`), also with that child turned off
-(CROWDNAV_COMPILE_AHEAD=0), and the same two with walls (`--preset corridor`: ORCA compiles its
-walls code); in the group setting (`--preset group_strict`: social force, walking groups) on 500
+on 1 episode on an empty cache (a first run on a new machine: every kernel it needs compiles),
+and the same with walls (`--preset corridor`: ORCA compiles its walls code); in the group setting (`--preset group_strict`: social force, walking groups) on 500
 episodes, warm, and on 1 episode, empty; and a first `CrowdNavEnv` reset and step on an empty
 cache (what a `gym.make` user waits for once per machine) and on a warm one (in every new process).
 
 The commands alternate, each round in the same order, so that drifts of the machine's speed hit
 all alike; the table gives min / median / max over the rounds, and each command's CPU seconds
-(its processes together: above the wall time where two cores compiled) and the blocks it read
+(its processes together) and the blocks it read
 from disk (0: the files came from the page cache, so a slow run was the CPU's). An empty cache
 is a fresh NUMBA_CACHE_DIR per run. With `--baseline CHECKOUT` (another clone of crowdnav, e.g. an older
 commit) every command also runs from that checkout's `src/`, alternating with this one's (the
@@ -41,16 +39,13 @@ SQUARE = EVALUATE + ["--preset", "square_crossing", "--episodes", "1"]
 DENSE = EVALUATE + ["--humans", "50", "--set", "scenario.circle_radius=20", "--episodes", "100"]  # 5100 agents a batch
 FIRST_STEP = "from crowdnav.envs import CrowdNavEnv; env = CrowdNavEnv(); env.reset(seed=0); env.step(0)"
 OUT = "{out}"  # a fresh directory for each run
-SERIAL = {"CROWDNAV_COMPILE_AHEAD": "0"}  # no forked child compiling the policy's kernels
 RUNS = {  # the command, whether numba's cache starts empty, and its environment variables
     "`evaluate --policy orca`, 500 test episodes, warm cache": (EVALUATE, False, {}),
     "the same with `--out` (writing the summary, table and 500 records), warm cache":
         (EVALUATE + ["--out", OUT], False, {}),
     "`evaluate --policy orca`, 1 episode, warm cache": (EVALUATE + ["--episodes", "1"], False, {}),
     "`evaluate --policy orca`, 1 episode, empty cache": (EVALUATE + ["--episodes", "1"], True, {}),
-    "the same, CROWDNAV_COMPILE_AHEAD=0 (all compiles in one process)": (EVALUATE + ["--episodes", "1"], True, SERIAL),
     "`evaluate --policy orca --preset corridor` (walls), 1 episode, empty cache": (CORRIDOR, True, {}),
-    "the same, CROWDNAV_COMPILE_AHEAD=0": (CORRIDOR, True, SERIAL),
     "`evaluate --policy orca --preset group_strict` (groups), 500 test episodes, warm cache": (GROUPS, False, {}),
     "`evaluate --policy orca --preset group_strict` (groups), 1 episode, empty cache":
         (GROUPS + ["--episodes", "1"], True, {}),

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import gc
 import json
 import os
 import subprocess
@@ -50,22 +49,6 @@ def test_evaluate_bad_input_is_one_clear_message(capsys):
     assert "scenario.num_humans" in err and "Traceback" not in err
     assert main(["evaluate", "--episodes", "600"]) == 2
     assert "600 episodes exceed the test split's 500 cases" in capsys.readouterr().err
-
-
-def test_the_command_leaves_the_garbage_collector_as_it_found_it(tmp_path, capsys):
-    # (it pauses collections while it imports: a long training must not run without them)
-    assert gc.isenabled()
-    assert main(["evaluate", "--policy", "linear", "--episodes", "1", "--out", str(tmp_path / "a"), "-q"]) == 0
-    assert gc.isenabled()
-    with pytest.raises(SystemExit):
-        main(["evaluate", "--no-such-option"])
-    assert gc.isenabled()
-    gc.disable()
-    try:
-        assert main(["evaluate", "--policy", "linear", "--episodes", "1", "--out", str(tmp_path / "b"), "-q"]) == 0
-        assert not gc.isenabled()
-    finally:
-        gc.enable()
 
 
 def test_render_writes_png_and_animation(tmp_path):
@@ -269,40 +252,30 @@ def test_version_and_python_dash_m():
     assert proc.returncode == 0 and proc.stdout.strip() == f"crowdnav {crowdnav.__version__}"
 
 
-COMMAND_WITH_AN_EXIT_HANDLER_AND_THREADS = """
-import atexit, sys, threading, time
-from concurrent.futures import ThreadPoolExecutor
-from crowdnav.cli.main import run
-marker = sys.argv[1]
-atexit.register(lambda: open(marker + ".handler", "w").close())
-def late():
-    time.sleep(0.3)
-    open(marker + ".thread", "w").close()
-threading.Thread(target=late).start()
-pool = ThreadPoolExecutor(2)  # kept and never shut down: idle workers, as env_threads keeps its pools
-pool.submit(time.sleep, 0.01)
-sys.argv = ["crowdnav", *sys.argv[2:]]
-run()
-"""
+def test_a_first_run_says_that_it_compiles_once_and_a_later_run_does_not(tmp_path):
+    env = {**os.environ, "XDG_CACHE_HOME": str(tmp_path / "cache")}  # a machine that never ran crowdnav
+    env.pop("NUMBA_CACHE_DIR", None)
+    command = [sys.executable, "-m", "crowdnav", "evaluate", "--policy", "linear", "--episodes", "1", "-q"]
+    first, second = (subprocess.run(command, capture_output=True, text=True, env=env, timeout=300) for _ in range(2))
+    assert first.returncode == second.returncode == 0, first.stderr
+    assert "compiling its numba kernels for this machine, once" in first.stderr
+    assert "compiling" not in second.stderr
+    assert first.stdout.splitlines()[-1].split() == second.stdout.splitlines()[-1].split() == ["episodes", "1"]
 
 
-@pytest.mark.parametrize("argv, status", [(["--episodes", "2"], 0), (["--safety-space", "-1"], 2)])
-def test_the_command_skips_the_teardown_but_loses_nothing(tmp_path, argv, status):
-    """`run` (the `crowdnav` command) leaves through os._exit: its status stays, a piped stdout gets
-    every line, the exit handlers run and other threads finish first, a thread pool's idle workers
-    stopped."""
-    marker = str(tmp_path / "marker")
-    command = ["evaluate", "--policy", "orca", "--out", str(tmp_path / "run"), *argv]
-    proc = subprocess.run([sys.executable, "-c", COMMAND_WITH_AN_EXIT_HANDLER_AND_THREADS, marker, *command],
-                          capture_output=True, text=True, timeout=120)
-    assert proc.returncode == status, proc.stderr
-    assert os.path.exists(marker + ".handler") and os.path.exists(marker + ".thread")
-    if status == 0:
-        lines = proc.stdout.splitlines()
-        assert lines[-2].split() == ["episodes", "2"] and lines[-1].startswith("wrote ")
-        assert json.loads((tmp_path / "run" / "summary.json").read_text())["episodes"] == 2
-    else:
-        assert "--safety-space must be non-negative" in proc.stderr and not proc.stdout
+def test_warmup_compiles_every_preset_and_policy_pair_and_marks_the_machine(tmp_path, monkeypatch):
+    from crowdnav.evaluation import warmup
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    monkeypatch.setattr(warmup.numba.config, "CACHE_DIR", "")
+    played = []
+    monkeypatch.setattr(warmup, "run_episodes", lambda config, make, seeds, **kw: played.append(config) or [])
+    assert not warmup.kernels_compiled()
+    assert main(["warmup", "-q"]) == 0
+    assert warmup.kernels_compiled() and warmup.stamp_path().parent == tmp_path / "crowdnav"
+    assert len(played) == len(warmup.warmup_tasks())
+    assert {c.human_model.type for c in played} >= {"orca", "social_force"}
+    assert "corridor" in {c.scenario.name for c in played}  # walls
 
 
 @pytest.mark.parametrize("argv, message", [

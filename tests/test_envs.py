@@ -10,7 +10,6 @@ from gymnasium.utils.env_checker import check_env
 from gymnasium.vector import AutoresetMode
 
 from crowdnav.envs import ENV_PRESETS, CrowdNavEnv, CrowdNavVectorEnv  # registers the ids
-from crowdnav.envs.observation import OneCallObservation
 from crowdnav.envs.robot_frame import to_robot_frame
 
 
@@ -55,7 +54,7 @@ def test_plain_seeds_never_play_validation_or_test_cases():
 def test_bad_action_and_bad_action_type():
     env = CrowdNavEnv()
     env.reset(seed=0)
-    with pytest.raises(ValueError, match="not in Discrete"):
+    with pytest.raises(ValueError, match=r"must lie in \[0, 81\)"):
         env.step(81)
     with pytest.raises(ValueError, match="discrete"):
         CrowdNavEnv(action_type="joystick")
@@ -226,15 +225,14 @@ def test_padding_slots_are_zero_in_a_fresh_observation_the_state_never_sees():
 
 
 @pytest.mark.parametrize("preset, action_type", [("crowdnav", "discrete"), ("mixed", "discrete"),
-                                                 ("corridor", "discrete"), ("crowdnav", "continuous")])
-def test_the_single_envs_one_call_step_plays_what_the_vector_env_plays(preset, action_type):
-    # The single env steps in one kernel call (ORCA humans planned inside it, its observation
-    # written by it; the corridor's humans regoal after it); a one-env VectorEnv steps through the
-    # separate kernels and NumPy: the same, bit for bit, also in the steps after an episode ended.
+                                                 ("corridor", "discrete"), ("crowdnav", "continuous"),
+                                                 ("group_crossing", "discrete")])
+def test_the_single_env_plays_what_a_one_env_vector_env_plays(preset, action_type):
+    # The single env is a one-env VectorEnv, unbatched: the same numbers as Python scalars, each
+    # step's observation arrays of its own, also in the steps after an episode ended (the
+    # corridor's humans regoal after a step).
     env = CrowdNavEnv(preset=preset, action_type=action_type)
     vec = CrowdNavVectorEnv(num_envs=1, preset=preset, action_type=action_type, autoreset_mode=AutoresetMode.DISABLED)
-    assert env._one_call is not None and isinstance(env.vector.observation, OneCallObservation)
-    assert not isinstance(vec.observation, OneCallObservation) and not vec.fuse_humans
     rng = np.random.default_rng(3)
     endings, goals_changed = set(), False
     for seed in range(500, 504):
@@ -273,18 +271,16 @@ def test_the_single_envs_one_call_step_plays_what_the_vector_env_plays(preset, a
     assert goals_changed == (preset == "corridor")  # only the corridor's humans take new goals
 
 
-def test_the_single_env_steps_through_the_vector_env_where_the_one_call_step_does_not_apply():
-    # Privileged observations and social force humans: the one-env VectorEnv's step, the same numbers.
-    for kwargs in ({"privileged": True}, {"preset": "group_crossing"}):
-        env = CrowdNavEnv(**kwargs)
-        vec = CrowdNavVectorEnv(num_envs=1, autoreset_mode=AutoresetMode.DISABLED, **kwargs)
-        assert env._one_call is None
-        single, _ = env.reset(options={"episode_seed": 7})
-        batch, _ = vec.reset(options={"episode_seeds": [7]})
-        for action in [5, 20, 40, 60] * 3:
-            single, reward, terminated, truncated, info = env.step(action)
-            batch, rewards, terminateds, truncateds, infos = vec.step(np.array([action]))
-            for key in single:
-                np.testing.assert_array_equal(single[key], batch[key][0], err_msg=key)
-            assert (reward, terminated, truncated, info["outcome"]) == (rewards[0], terminateds[0], truncateds[0],
-                                                                       infos["outcome"][0])
+def test_a_privileged_single_env_observes_the_humans_next_velocities_as_the_vector_env_does():
+    env = CrowdNavEnv(privileged=True)
+    vec = CrowdNavVectorEnv(num_envs=1, privileged=True, autoreset_mode=AutoresetMode.DISABLED)
+    single, _ = env.reset(options={"episode_seed": 7})
+    batch, _ = vec.reset(options={"episode_seeds": [7]})
+    assert "human_next_velocity" in single
+    for action in [5, 20, 40, 60] * 3:
+        single, reward, terminated, truncated, info = env.step(action)
+        batch, rewards, terminateds, truncateds, infos = vec.step(np.array([action]))
+        for key in single:
+            np.testing.assert_array_equal(single[key], batch[key][0], err_msg=key)
+        assert (reward, terminated, truncated, info["outcome"]) == (rewards[0], terminateds[0], truncateds[0],
+                                                                   infos["outcome"][0])

@@ -122,22 +122,3 @@ def test_nan_actions_are_refused():
     sim = fixed_sim(start([((5.0, 5.0), (5.0, 5.0))]))
     with pytest.raises(ValueError, match="NaN"):
         sim.step(np.array([[np.nan, 0.0]]))
-
-
-def test_compile_step_runs_the_general_steps_components_and_changes_nothing(monkeypatch):
-    import copy
-
-    from crowdnav.sim.termination import GroupTermination
-
-    config = load_preset("group_strict")
-    sim = CrowdSimulator(config, num_envs=3)
-    assert not sim.fused and type(sim.termination) is GroupTermination  # the general step
-    sim.reset([1, 2, 3])
-    before = copy.deepcopy(sim.state)
-    calls = []
-    termination = sim.termination.__call__
-    monkeypatch.setattr(GroupTermination, "__call__", lambda self, ctx: calls.append(ctx) or termination(ctx))
-    sim.compile_step()
-    assert len(calls) == 1 and np.array_equal(calls[0].robot_velocity, np.zeros((3, 2)))
-    for name in ("human_position", "human_velocity", "robot_position", "robot_velocity", "time"):
-        np.testing.assert_array_equal(getattr(sim.state, name), getattr(before, name), err_msg=name)

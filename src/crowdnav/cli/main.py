@@ -3,12 +3,9 @@
 from __future__ import annotations
 
 import argparse
-import atexit
-import gc
 import logging
 import os
 import sys
-import threading
 from pathlib import Path
 
 import numpy as np
@@ -227,6 +224,14 @@ def cmd_presets(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_warmup(args: argparse.Namespace) -> int:
+    from crowdnav.evaluation.warmup import warm_up
+
+    tasks = warm_up(progress=not args.quiet)
+    print(f"compiled the kernels of {tasks} preset and policy pairs; later runs load them from numba's cache")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     from crowdnav.policies import LEARNED_POLICIES, POLICIES, PPO_NAMES
     from crowdnav.sim.scenarios import SCENARIOS
@@ -316,62 +321,43 @@ def build_parser() -> argparse.ArgumentParser:
 
     pre = sub.add_parser("presets", help="list the shipped presets")
     pre.set_defaults(func=cmd_presets)
+
+    warm = sub.add_parser("warmup", help="compile every numba kernel once for this machine (for install scripts)")
+    warm.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    warm.set_defaults(func=cmd_warmup)
     return parser
 
 
-_startup_frozen = False
-
-
-def parse_args(argv: list[str] | None) -> argparse.Namespace:
-    """The command line, parsed with the garbage collector paused: building the parser imports
-    crowdnav and its libraries, long-lived objects that collections traced for nothing (0.06-0.07
-    s of a warm one-episode run, `benchmarks/gc_profile.py`); the first call then puts them out
-    of its reach (`gc.freeze`) for the rest of the process."""
-    global _startup_frozen
-    collecting = gc.isenabled()
-    gc.disable()
-    try:
-        return build_parser().parse_args(argv)
-    finally:
-        if not _startup_frozen:
-            gc.freeze()
-            _startup_frozen = True
-        if collecting:
-            gc.enable()
+# Commands that step the simulator: a first run on a machine compiles their kernels.
+SIMULATING = ("evaluate", "train", "sweep", "simulate")
+FIRST_RUN_NOTE = ("crowdnav: compiling its numba kernels for this machine, once (about 20-60 s; "
+                  "later runs load them from numba's cache; `crowdnav warmup` compiles them all ahead)")
 
 
 def main(argv: list[str] | None = None) -> int:
-    from crowdnav.sim import compile_ahead
-
-    args = parse_args(argv)
+    args = build_parser().parse_args(argv)
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING, format="%(levelname)s %(message)s")
+    first_run = False
+    if args.command in SIMULATING:
+        from crowdnav.evaluation.warmup import kernels_compiled
+
+        first_run = not kernels_compiled()
+        if first_run:
+            print(FIRST_RUN_NOTE, file=sys.stderr, flush=True)
     try:
-        with compile_ahead.allowed():  # a first run on a new machine compiles on two cores
-            return args.func(args)
+        status = args.func(args)
     except OSError as err:  # an unwritable or vanished path met while working: a message, not a traceback
         return _fail(f"{err.filename or 'file'}: {err.strerror}" if err.strerror else str(err))
+    if first_run and status == 0:
+        from crowdnav.evaluation.warmup import mark_compiled
+
+        mark_compiled()
+    return status
 
 
 def run() -> None:
-    """The `crowdnav` command: `main`, then, once it has returned, the interpreter's exit without
-    its teardown. Everything a command makes is written and closed by then; what the teardown has
-    left to do is free memory, and freeing the kernels a first run compiled took it up to 0.3 s
-    (`python benchmarks/bench_exit.py`). The rest of an exit stays, in its order: threading's exit
-    hooks and the other threads joined (a thread pool's workers), the exit handlers (Ray's
-    shutdown, logging's flush), stdout and stderr flushed. An exception leaves the normal way."""
-    status = main()
-    shutdown_threads = getattr(threading, "_shutdown", None)  # (CPython's; elsewhere the normal exit)
-    run_exit_handlers = getattr(atexit, "_run_exitfuncs", None)
-    if shutdown_threads is None or run_exit_handlers is None:
-        sys.exit(status)
-    shutdown_threads()
-    run_exit_handlers()
-    try:
-        sys.stdout.flush()
-        sys.stderr.flush()
-    except (OSError, ValueError):  # (a closed pipe: the normal exit's status for it)
-        status = status or 120
-    os._exit(status)
+    """The `crowdnav` console script."""
+    sys.exit(main())
 
 
 if __name__ == "__main__":

@@ -16,10 +16,8 @@ from typing import NamedTuple, Protocol
 
 import numpy as np
 from gymnasium import spaces
-from numba import njit
 
 from crowdnav.sim.groups import reduce_groups
-from crowdnav.sim.jit import kernel
 from crowdnav.sim.record import EpisodeRecord
 from crowdnav.sim.registry import Registry
 from crowdnav.sim.state import WorldState
@@ -104,63 +102,12 @@ class DefaultObservation:
 
     def observe(self, state: WorldState) -> dict[str, np.ndarray]:
         s = state
-        obs = self.layout(s)
+        obs = layout(s.robot_position, s.robot_velocity, s.robot_radius, s.robot_goal, s.robot_v_pref,
+                     s.robot_heading, s.human_position, s.human_velocity, s.human_radius, s.human_group,
+                     s.human_active)
         if s.walls.shape[1]:
             obs.update(wall_fields(s.walls, s.wall_active))
         return obs
-
-    def layout(self, s: WorldState) -> dict[str, np.ndarray]:
-        """The robot and human fields (`layout`)."""
-        return layout(s.robot_position, s.robot_velocity, s.robot_radius, s.robot_goal, s.robot_v_pref,
-                      s.robot_heading, s.human_position, s.human_velocity, s.human_radius, s.human_group,
-                      s.human_active)
-
-
-class OneCallObservation(DefaultObservation):
-    """DefaultObservation's fields written by one kernel (`fill_layout`) instead of ten NumPy calls,
-    which bound a lone env's observation. Compiling the kernel costs a first run about 0.4 s, so
-    only `CrowdNavEnv` builds its observations so (`tests/test_envs.py` asserts them equal)."""
-
-    def layout(self, s: WorldState) -> dict[str, np.ndarray]:
-        e, n = s.human_position.shape[:2]
-        robot, humans = np.empty((e, len(ROBOT_FIELDS))), np.empty((e, n, len(HUMAN_FIELDS)))
-        mask, group = np.empty((e, n), dtype=np.int8), np.empty((e, n), dtype=np.int64)
-        fill_layout_kernel(s.robot_position, s.robot_velocity, s.robot_radius, s.robot_goal, s.robot_v_pref,
-                           s.robot_heading, s.human_position, s.human_velocity, s.human_radius, s.human_group,
-                           s.human_active, robot, humans, mask, group)
-        return {"robot": robot, "humans": humans, "human_mask": mask, "human_group": group}
-
-
-@kernel
-def fill_layout_kernel(robot_position, robot_velocity, robot_radius, robot_goal, robot_v_pref, robot_heading,
-                       human_position, human_velocity, human_radius, human_group, human_mask, robot, humans, mask,
-                       group):
-    """`fill_layout` called from Python."""
-    fill_layout(robot_position, robot_velocity, robot_radius, robot_goal, robot_v_pref, robot_heading, human_position,
-                human_velocity, human_radius, human_group, human_mask, robot, humans, mask, group)
-
-
-# Inlined into the kernels calling it (`crowdnav.envs.one_call_step`'s too), not linked: linked, its
-# code would be compiled once more for each.
-@njit(cache=True, inline="always")
-def fill_layout(robot_position, robot_velocity, robot_radius, robot_goal, robot_v_pref, robot_heading,
-                human_position, human_velocity, human_radius, human_group, human_mask, robot, humans, mask, group):
-    """`layout`'s fields, for `OneCallObservation`."""
-    for b in range(robot.shape[0]):
-        robot[b, 0], robot[b, 1] = robot_position[b, 0], robot_position[b, 1]
-        robot[b, 2], robot[b, 3] = robot_velocity[b, 0], robot_velocity[b, 1]
-        robot[b, 4] = robot_radius[b]
-        robot[b, 5], robot[b, 6] = robot_goal[b, 0], robot_goal[b, 1]
-        robot[b, 7], robot[b, 8] = robot_v_pref[b], robot_heading[b]
-        for i in range(humans.shape[1]):
-            active = human_mask[b, i]
-            mask[b, i] = 1 if active else 0
-            group[b, i] = human_group[b, i] if active else -1
-            humans[b, i, 0] = human_position[b, i, 0] if active else 0.0
-            humans[b, i, 1] = human_position[b, i, 1] if active else 0.0
-            humans[b, i, 2] = human_velocity[b, i, 0] if active else 0.0
-            humans[b, i, 3] = human_velocity[b, i, 1] if active else 0.0
-            humans[b, i, 4] = human_radius[b, i] if active else 0.0
 
 
 class GroupObservation(DefaultObservation):

@@ -36,7 +36,7 @@ def _rotate_rows(robot, humans, robot_out, humans_out):
         px, py, vx, vy, radius, gx, gy, v_pref, heading = robot[e]
         angle = math.atan2(gy - py, gx - px)
         cos, sin = math.cos(angle), math.sin(angle)
-        robot_out[e, 0] = math.hypot(gx - px, gy - py)
+        robot_out[e, 0] = np.hypot(gx - px, gy - py)
         robot_out[e, 1] = v_pref
         robot_out[e, 2] = vx * cos + vy * sin
         robot_out[e, 3] = -vx * sin + vy * cos
@@ -50,5 +50,5 @@ def _rotate_rows(robot, humans, robot_out, humans_out):
             humans_out[e, i, 2] = hvx * cos + hvy * sin
             humans_out[e, i, 3] = -hvx * sin + hvy * cos
             humans_out[e, i, 4] = humans[e, i, 4]
-            humans_out[e, i, 5] = math.hypot(dx, dy)
+            humans_out[e, i, 5] = np.hypot(dx, dy)
             humans_out[e, i, 6] = humans[e, i, 4] + radius

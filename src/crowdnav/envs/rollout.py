@@ -23,9 +23,7 @@ from tqdm import tqdm  # not tqdm.auto, which imports asyncio and ssl into every
 
 from crowdnav.envs.observation import ObservationBuilder
 from crowdnav.envs.vector_env import CrowdNavVectorEnv
-from crowdnav.sim.compile_ahead import in_child
 from crowdnav.sim.config import SimConfig
-from crowdnav.sim.fused_step import fused_kernel
 from crowdnav.sim.groups import reduced_entry
 from crowdnav.sim.outcome import TIMEOUT, outcome_kind
 from crowdnav.sim.record import EpisodeRecord
@@ -70,30 +68,11 @@ def rollout_env(config: SimConfig, num_envs: int, policy: Actor, components: Com
                              autoreset_mode=AutoresetMode.DISABLED)
 
 
-def compile_policy(env: CrowdNavVectorEnv, policy: Actor, seeds: Sequence[int]) -> None:
-    """One plan of the humans' velocities and one throwaway decision, so that the human model's
-    kernels compile, then the policy's (a forked child's work): on the scene before a reset, or,
-    where walls choose ORCA's code, on the first episodes' scenes. The human model's come first:
-    with ORCA humans they are ORCA itself, the ORCA robot's long compile, while the parent compiles
-    the step's kernels (`compile_step`) and the robot's own (its first decision, whose ORCA call
-    waits for this child: `crowdnav.sim.compile_ahead.wait_for_child`)."""
-    if env.sim.scenario.max_walls:
-        env.reset(options={"episode_seeds": list(seeds)})
-    env.sim.planned_human_velocity()
-    policy.act(env.observe())
-
-
 def run_batch(env: CrowdNavVectorEnv, policy: Actor, seeds: Sequence[int], max_steps: int,
               record_decisions: bool = False) -> list[EpisodeRecord]:
     """Play len(seeds) == env.num_envs episodes to their end (or max_steps) and record them (with
     the policy's decisions if `record_decisions` and it offers `decide`)."""
-    # A first run: the human model's and policy's kernels compile in a forked child while this
-    # process compiles the step's and the policy's first decision; the child is waited for before
-    # the first step (whose human model it compiled).
-    child = in_child(lambda: compile_policy(env, policy, seeds), first_run_sign=fused_kernel)
     obs, _ = env.reset(options={"episode_seeds": list(seeds)})
-    if child is not None:
-        env.sim.compile_step()
     s = env.state
     num_envs = env.num_envs
     running = np.ones(num_envs, dtype=bool)
@@ -106,9 +85,6 @@ def run_batch(env: CrowdNavVectorEnv, policy: Actor, seeds: Sequence[int], max_s
         if not running.any():
             break
         action, decision = decide(policy, obs, record_decisions)
-        if child is not None:
-            child.wait()
-            child = None
         if decision is not None:
             values.append(decision.value)
             attention.append(per_human(decision, s))
@@ -126,8 +102,6 @@ def run_batch(env: CrowdNavVectorEnv, policy: Actor, seeds: Sequence[int], max_s
         end_step[done] = step + 1
         final[done] = result.outcome[done]
         running &= ~done
-    if child is not None:  # (no step was played)
-        child.wait()
     records = []
     robot_pos, robot_vel, robot_heading = np.array(robot_pos), np.array(robot_vel), np.array(robot_heading)
     human_pos, human_vel = np.array(human_pos), np.array(human_vel)

@@ -1,7 +1,7 @@
-"""A batched Gymnasium VectorEnv: all envs step through the simulator's kernels in one call.
+"""A batched Gymnasium VectorEnv: all envs step through the simulator together.
 
-This is crowdnav's one stepping path: the single `CrowdNavEnv`, evaluation and training all step
-episodes through it.
+This is crowdnav's one stepping path: the single `CrowdNavEnv` (a one-env vector), evaluation and
+training all step episodes through it.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from crowdnav.envs.observation import PRIVILEGED_KEY, BIG, ObservationBuilder, m
 from crowdnav.presets import load_preset
 from crowdnav.sim.config import SimConfig
 from crowdnav.sim.obstacles import build_obstacles
-from crowdnav.sim.outcome import outcome_name, outcome_names
+from crowdnav.sim.outcome import outcome_names
 from crowdnav.sim.pcg64 import generator_from_state, generator_state
 from crowdnav.sim.simulator import Components, CrowdSimulator, StepResult
 from crowdnav.sim.splits import case_seed, random_train_seed
@@ -81,8 +81,6 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
         action_type: "discrete" (the lattice) or "continuous" (kinematics units).
         max_humans: pad observations to this many humans (default: the scenario's maximum), so
             that `set_config` can later switch to a larger crowd.
-        fuse_humans: plan ORCA humans inside the step's kernel (`CrowdSimulator`'s option: fewer
-            calls per step, a longer first compile; what the single `CrowdNavEnv` asks for).
         threads: how many threads the humans' model (ORCA, social force) may use on a large batch
             (`CrowdSimulator`'s option; default one per CPU the process may use, at most
             OMP_NUM_THREADS); the same episodes for any.
@@ -92,15 +90,14 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
                  overrides: dict[str, Any] | None = None, action_type: str = "discrete",
                  components: Components | None = None, observation: str | ObservationBuilder = "humans",
                  privileged: bool = False, autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
-                 max_humans: int | None = None, fuse_humans: bool = False, threads: int | None = None) -> None:
+                 max_humans: int | None = None, threads: int | None = None) -> None:
         self.config = resolve_config(preset, config, overrides)
         self.num_envs = num_envs
         self.autoreset_mode = AutoresetMode(autoreset_mode)
         self.metadata = {"autoreset_mode": self.autoreset_mode, "render_modes": []}
         self.components = components
-        self.fuse_humans = fuse_humans
         self.sim = CrowdSimulator(self.config, num_envs=num_envs, components=components, max_humans=max_humans,
-                                  fuse_humans=fuse_humans, threads=threads)
+                                  threads=threads)
         self.observation = make_observation(observation)
         self.privileged = privileged
         self.actions = action_table(self.config, action_type)
@@ -126,7 +123,7 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
         """Switch to `config` (e.g. the next stage of a curriculum); call `reset` next. The spaces stay
         as they are: its crowd must fit the observation and its walls the current ones."""
         sim = CrowdSimulator(config, self.num_envs, self.components, max_humans=self.sim.state.max_humans,
-                             fuse_humans=self.fuse_humans, threads=self.sim.threads)
+                             threads=self.sim.threads)
         if sim.scenario.max_walls != self.sim.scenario.max_walls:
             raise ValueError("the new setting has another number of walls than the observation holds")
         if config.robot.kinematics != self.config.robot.kinematics or config.robot.v_pref != self.config.robot.v_pref:
@@ -157,12 +154,6 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
         self.episode_seeds[...] = snapshot["episode_seeds"]
 
     @property
-    def ended(self) -> np.ndarray:
-        """The envs (E,) whose episode ended and has not restarted: what a caller that steps the
-        kernels itself (`crowdnav.envs.one_call_step`) reads and sets in place."""
-        return self._ended
-
-    @property
     def state(self) -> WorldState:
         """The simulator's world state (read it; stepping is the env's job)."""
         return self.sim.state
@@ -174,12 +165,6 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
         return obs
 
     def reset(self, *, seed: int | Sequence[int] | None = None, options: dict[str, Any] | None = None):
-        infos = self.start_episodes(seed=seed, options=options)
-        return self.observe(), infos
-
-    def start_episodes(self, *, seed: int | Sequence[int] | None = None,
-                       options: dict[str, Any] | None = None) -> dict[str, np.ndarray]:
-        """`reset` without the observation, for a caller that builds its own (`CrowdNavEnv`): the infos."""
         options = dict(options or {})
         if seed is not None:
             self._seed_rng = np.random.default_rng(seed if isinstance(seed, (int, np.integer)) else list(seed))
@@ -191,7 +176,7 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
         self.sim.reset(seeds, envs)
         self.episode_seeds[envs] = seeds
         self._ended[envs] = False
-        return {"episode_seed": self.episode_seeds.copy()}
+        return self.observe(), {"episode_seed": self.episode_seeds.copy()}
 
     def robot_actions(self, actions: np.ndarray) -> np.ndarray:
         """The robot actions (E, 2) in the kinematics' units of `actions` from the action space."""
@@ -216,27 +201,9 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
         self.episode_seeds[envs] = seeds
 
     def step(self, actions: np.ndarray):
-        result, done = self.advance(self.robot_actions(actions))
-        infos = step_infos(result, self.episode_seeds)
-        if self.autoreset_mode == AutoresetMode.SAME_STEP and done.any():
-            ended = np.flatnonzero(done)
-            final_obs = unbatch_all(self.observe(), ended, self.num_envs)
-            final_info = np.full(self.num_envs, None, dtype=object)
-            for env in ended:
-                final_info[env] = {k: v[env] for k, v in infos.items()}
-            self._restart(ended)
-            infos["episode_seed"] = self.episode_seeds.copy()
-            infos.update(final_obs=final_obs, _final_obs=done, final_info=final_info, _final_info=done)
-        return self.observe(), result.reward, result.terminated, result.truncated, infos
-
-    def advance(self, robot_actions: np.ndarray) -> tuple[StepResult, np.ndarray]:
-        """`step` of robot actions (E, 2) in the kinematics' units (`robot_actions`) without its
-        observation and infos, for a caller that builds its own (`CrowdNavEnv`): the step's result
-        and done (E,), the episodes that ended in it. Under SAME_STEP autoreset the ended envs
-        restart only through `step`, which returns their last observation."""
         some_ended = np.count_nonzero(self._ended) > 0  # (count_nonzero: faster than .any() on few envs)
         running = ~self._ended if some_ended else self._everyone
-        result = self.sim.step(robot_actions, running=running)
+        result = self.sim.step(self.robot_actions(actions), running=running)
         self.last_step = result
         if some_ended and self.autoreset_mode == AutoresetMode.NEXT_STEP:
             restart = np.flatnonzero(self._ended)
@@ -245,9 +212,20 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
         done = result.terminated | result.truncated
         if some_ended:
             done &= running
-        if self.autoreset_mode != AutoresetMode.SAME_STEP:
+        infos = step_infos(result, self.episode_seeds)
+        if self.autoreset_mode == AutoresetMode.SAME_STEP:
+            if done.any():
+                ended = np.flatnonzero(done)
+                final_obs = unbatch_all(self.observe(), ended, self.num_envs)
+                final_info = np.full(self.num_envs, None, dtype=object)
+                for env in ended:
+                    final_info[env] = {k: v[env] for k, v in infos.items()}
+                self._restart(ended)
+                infos["episode_seed"] = self.episode_seeds.copy()
+                infos.update(final_obs=final_obs, _final_obs=done, final_info=final_info, _final_info=done)
+        else:
             self._ended = self._ended | done  # (rebinding: faster than |= on few envs)
-        return result, done
+        return self.observe(), result.reward, result.terminated, result.truncated, infos
 
 
 def step_infos(result: StepResult, episode_seeds: np.ndarray) -> dict[str, np.ndarray]:
@@ -257,16 +235,6 @@ def step_infos(result: StepResult, episode_seeds: np.ndarray) -> dict[str, np.nd
     for term, value in result.reward_terms.items():
         infos["reward_" + term] = value
     return infos
-
-
-def env_info(result: StepResult, env: int, episode_seed: int) -> dict[str, Any]:
-    """`step_infos` of env `env` as Python scalars (without building the arrays; `.item(env)`
-    skips the NumPy scalar that `[env].item()` builds)."""
-    info: dict[str, Any] = {"outcome": outcome_name(result.outcome.item(env)), "min_gap": result.min_gap.item(env),
-                            "episode_seed": episode_seed}
-    for term, value in result.reward_terms.items():
-        info["reward_" + term] = value.item(env)
-    return info
 
 
 def unbatch_all(obs: dict[str, np.ndarray], envs: np.ndarray, num_envs: int) -> np.ndarray:

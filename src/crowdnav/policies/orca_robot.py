@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 
@@ -72,7 +71,7 @@ def _fill_agents(robot, humans, human_mask, inflate, position, velocity, radius,
     n_envs, n = humans.shape[0], humans.shape[1]
     for e in range(n_envs):
         gx, gy = robot[e, GX] - robot[e, PX], robot[e, GX + 1] - robot[e, PX + 1]
-        v_pref, dist = robot[e, V_PREF], math.hypot(gx, gy)
+        v_pref, dist = robot[e, V_PREF], np.hypot(gx, gy)
         scale = v_pref / max(dist, 1e-12) if dist > v_pref else 1.0
         pref[e, 0, 0], pref[e, 0, 1] = gx * scale, gy * scale
         for k in range(2):

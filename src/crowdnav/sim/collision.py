@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 
-from crowdnav.sim.jit import helper, kernel
+from crowdnav.sim.jit import kernel
 
 
-@helper
+@kernel
 def step_geometry(robot_position, robot_velocity, robot_radius, robot_goal, human_position, human_velocity,
                   human_radius, human_active, time_step, gaps, min_gap, next_position, goal_distance,
                   next_goal_distance):
@@ -38,31 +37,21 @@ def step_geometry(robot_position, robot_velocity, robot_radius, robot_goal, huma
             ex = px + (human_velocity[e, i, 0] - robot_velocity[e, 0]) * time_step
             ey = py + (human_velocity[e, i, 1] - robot_velocity[e, 1]) * time_step
             # Distance from the robot (the origin) to the segment (px, py)-(ex, ey). Written out
-            # here rather than as a helper: each jitted helper adds ~0.1 s to a first run.
+            # here rather than as a separate function: each one adds ~0.1 s to a first compile.
             sx, sy = ex - px, ey - py
             norm_sq = sx * sx + sy * sy
             if norm_sq == 0.0:
-                distance = math.hypot(px, py)
+                distance = np.hypot(px, py)
             else:
                 u = min(max((-px * sx - py * sy) / norm_sq, 0.0), 1.0)
-                distance = math.hypot(px + u * sx, py + u * sy)
+                distance = np.hypot(px + u * sx, py + u * sy)
             gap = distance - human_radius[e, i] - robot_radius[e]
             gaps[e, i] = gap
             smallest = min(smallest, gap)
         min_gap[e] = smallest
         for k in range(2):
             next_position[e, k] = robot_position[e, k] + robot_velocity[e, k] * time_step
-        goal_distance[e] = math.hypot(robot_position[e, 0] - robot_goal[e, 0], robot_position[e, 1] - robot_goal[e, 1])
-        next_goal_distance[e] = math.hypot(next_position[e, 0] - robot_goal[e, 0],
+        goal_distance[e] = np.hypot(robot_position[e, 0] - robot_goal[e, 0], robot_position[e, 1] - robot_goal[e, 1])
+        next_goal_distance[e] = np.hypot(next_position[e, 0] - robot_goal[e, 0],
                                            next_position[e, 1] - robot_goal[e, 1])
 
-
-@kernel
-def step_geometry_from_python(robot_position, robot_velocity, robot_radius, robot_goal, human_position,
-                              human_velocity, human_radius, human_active, time_step, gaps, min_gap, next_position,
-                              goal_distance, next_goal_distance):
-    """`step_geometry` for Python callers (a helper has no CPython wrapper; the fused step's kernel
-    calls the helper itself)."""
-    step_geometry(robot_position, robot_velocity, robot_radius, robot_goal, human_position, human_velocity,
-                  human_radius, human_active, time_step, gaps, min_gap, next_position, goal_distance,
-                  next_goal_distance)

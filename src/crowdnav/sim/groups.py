@@ -16,10 +16,10 @@ import math
 
 import numpy as np
 
-from crowdnav.sim.jit import helper, kernel
+from crowdnav.sim.jit import kernel
 
 
-@helper
+@kernel
 def _support_gap(px, py, ux, uy, cx, cy, r, m):
     """min over members k of u . (p - c_k) - r_k."""
     best = np.inf
@@ -36,13 +36,13 @@ def hull_signed_distance(px, py, cx, cy, r, m):
     best = -np.inf
     for k in range(m):
         dx, dy = px - cx[k], py - cy[k]
-        norm = math.hypot(dx, dy)
+        norm = np.hypot(dx, dy)
         if norm > 1e-12:
             best = max(best, _support_gap(px, py, dx / norm, dy / norm, cx, cy, r, m))
     for i in range(m):
         for j in range(i + 1, m):
             dx, dy = cx[j] - cx[i], cy[j] - cy[i]
-            norm = math.hypot(dx, dy)
+            norm = np.hypot(dx, dy)
             if norm < 1e-12:
                 continue
             along = (r[i] - r[j]) / norm
@@ -58,7 +58,7 @@ def hull_signed_distance(px, py, cx, cy, r, m):
     return best
 
 
-@helper
+@kernel
 def _next_group(group, active, last):
     """The smallest group id above `last` among the active humans of one row (-1 when none)."""
     gid = -1
@@ -140,7 +140,7 @@ def reduce_groups(human_position, human_velocity, human_radius, human_group, hum
             radius = 0.0
             for i in range(n):
                 if human_active[b, i] and human_group[b, i] == gid:
-                    radius = max(radius, math.hypot(human_position[b, i, 0] - cx, human_position[b, i, 1] - cy)
+                    radius = max(radius, np.hypot(human_position[b, i, 0] - cx, human_position[b, i, 1] - cy)
                                  + human_radius[b, i])
             out[b, entry, 0], out[b, entry, 1], out[b, entry, 2], out[b, entry, 3] = cx, cy, svx / m, svy / m
             out[b, entry, 4] = radius

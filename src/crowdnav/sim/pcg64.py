@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, uint64
 
-from crowdnav.sim.jit import helper
+from crowdnav.sim.jit import kernel
 
 MULT_HIGH = np.uint64(2549297995355413924)  # PCG_DEFAULT_MULTIPLIER_128 (numpy/random/src/pcg64)
 MULT_LOW = np.uint64(4865540595714422341)
@@ -63,7 +63,7 @@ def _mul_high(x, y):
     return x1 * y1 + (t >> uint64(32)) + (w1 >> uint64(32))
 
 
-@helper
+@kernel
 def next_uint64(words):
     """Advance the state (words, in place) one step and return PCG64's XSL-RR output."""
     high, low, inc_high, inc_low = words[0], words[1], words[2], words[3]
@@ -77,13 +77,13 @@ def next_uint64(words):
     return (value >> rotation) | (value << ((uint64(64) - rotation) & uint64(63)))
 
 
-@helper
+@kernel
 def next_double(words):
     """`Generator.random()`: 53 random bits as a float in [0, 1)."""
     return float(next_uint64(words) >> uint64(11)) * (1.0 / 9007199254740992.0)
 
 
-@helper
+@kernel
 def uniform(words, low, high):
     """`Generator.uniform(low, high)`."""
     return low + (high - low) * next_double(words)

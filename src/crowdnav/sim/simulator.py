@@ -14,16 +14,13 @@ Because the humans decide before the robot acts, their next velocities are known
 
 from __future__ import annotations
 
-import copy
 from dataclasses import dataclass
 from typing import NamedTuple, Sequence
 
 import numpy as np
 
-from crowdnav.sim.compile_ahead import never_compiled
 from crowdnav.sim.config import SimConfig
 from crowdnav.sim.env_threads import resolve_threads
-from crowdnav.sim.fused_step import NONFINITE_ACTION, FusedORCAStep, FusedStep, fused_step_for
 from crowdnav.sim.humans import HUMAN_MODELS, HumanModel
 from crowdnav.sim.kinematics import KINEMATICS, Kinematics
 from crowdnav.sim.outcome import episode_end
@@ -34,12 +31,7 @@ from crowdnav.sim.state import WorldState, empty_state, load_episode, load_episo
 from crowdnav.sim.step_context import StepContext, step_context
 from crowdnav.sim.termination import TERMINATIONS, Termination
 
-
-# A scenario's batch kernel (`sample_batch`) compiles once per machine (1.2-1.4 s); until then a
-# simulator draws its scenes in Python (the same scenes, 0.24-7.9 ms each from 5 to 20 humans:
-# `benchmarks/bench_scene_sampling.py`) while a reset and all its resets so far stay within this
-# many: a first run of a few episodes compiles no sampler, a longer one compiles it after these.
-PYTHON_SCENES = 64
+NONFINITE_ACTION = "robot action contains NaN or inf"
 
 
 class StepResult(NamedTuple):
@@ -85,8 +77,6 @@ class CrowdSimulator:
         components: overrides of the components the config names.
         max_humans: pad the state to this many humans (default: the scenario's maximum), e.g. so
             that later settings with larger crowds fit the same arrays.
-        fuse_humans: with the default components and ORCA humans, plan the humans inside the
-            step's kernel too (`FusedORCAStep`: fewer calls per step, a longer first compile).
         threads: how many threads the human model may use on a large batch (ORCA's and social
             force's; default: one per CPU this process may use, `crowdnav.sim.env_threads.
             default_threads`); the same episodes for any. A human model passed in `components`
@@ -94,7 +84,7 @@ class CrowdSimulator:
     """
 
     def __init__(self, config: SimConfig, num_envs: int = 1, components: Components | None = None,
-                 max_humans: int | None = None, fuse_humans: bool = False, threads: int | None = None) -> None:
+                 max_humans: int | None = None, threads: int | None = None) -> None:
         if num_envs < 1:
             raise ValueError(f"num_envs must be at least 1, got {num_envs}")
         c = components or Components()
@@ -109,20 +99,12 @@ class CrowdSimulator:
         self.reward_fn = c.reward or make_reward(config)
         self.termination = c.termination or make_termination(config)
         self.time_step = config.time_step
-        self._fused = fused_step_for(self.kinematics, self.reward_fn, self.termination, config.time_step,
-                                     config.time_limit, self.human_model if fuse_humans else None)
         if max_humans is not None and max_humans < self.scenario.max_humans:
             raise ValueError(f"max_humans={max_humans} is below the scenario's {self.scenario.max_humans} humans")
         self.state: WorldState = empty_state(num_envs, max_humans or self.scenario.max_humans, self.scenario.max_walls)
         self.rngs = [np.random.default_rng(0) for _ in range(num_envs)]
         self._planned = np.zeros_like(self.state.human_velocity)  # humans' velocities for the next step
         self._stale = np.ones(num_envs, dtype=bool)  # envs whose _planned is out of date
-        self._python_scenes: int | None = 0  # drawn in Python so far; None once resets use the batch kernel
-
-    @property
-    def fused(self) -> bool:
-        """Whether steps go through the default robot components' one-kernel step (`crowdnav.sim.fused_step`)."""
-        return self._fused is not None
 
     def reset(self, seeds: Sequence[int], env_ids: Sequence[int] | None = None) -> None:
         """Start a new episode in each of `env_ids` (all envs by default), drawn from its seed."""
@@ -131,7 +113,7 @@ class CrowdSimulator:
             raise ValueError(f"got {len(seeds)} seeds for {len(env_ids)} envs")
         walled = [env for env in env_ids if self.state.wall_active[env].any()]  # walls to clear
         batched = getattr(self.scenario, "sample_batch", None)
-        if batched is not None and env_ids and self._batch_pays(len(env_ids)):
+        if batched is not None and env_ids:
             rngs = [np.random.default_rng(seed) for seed in seeds]
             load_episodes(self.state, np.array(env_ids), batched(rngs), self.config.robot.visible)
             for env, rng in zip(env_ids, rngs):
@@ -146,41 +128,6 @@ class CrowdSimulator:
         if walled:
             rebuild_obstacles(self.state, walled)
         self._stale[env_ids] = True
-
-    def _batch_pays(self, scenes: int) -> bool:
-        """Whether to draw `scenes` scenes by the scenario's batch kernel (see PYTHON_SCENES); a
-        scenario that does not name its kernel (`batch_kernel`) always does."""
-        if self._python_scenes is None:
-            return True
-        kernel = getattr(self.scenario, "batch_kernel", None)
-        self._python_scenes += scenes
-        if kernel is None or self._python_scenes > PYTHON_SCENES or not never_compiled(kernel):
-            self._python_scenes = None  # for good: the kernel compiles (or loads) now
-            return True
-        return False
-
-    def compile_step(self) -> None:
-        """Compile the step's kernels now, the robot standing still: the default components' fused
-        step on a copy of the state, other components (whose calls change nothing) on the state
-        itself; nothing of this simulator changes. The human model's kernels are left to compile
-        where they are first used (`crowdnav.sim.compile_ahead` has another process compile those
-        meanwhile)."""
-        still = np.zeros((self.num_envs, 2))
-        if type(self._fused) is FusedStep:
-            state = copy.deepcopy(self.state)
-            self._fused(state, still, np.zeros_like(state.human_velocity), np.ones(self.num_envs, dtype=bool))
-        elif self._fused is None:
-            robot_velocity, _ = self.kinematics.apply(still, self.state.robot_heading, self.state.robot_v_pref)
-            ctx = self._context(robot_velocity)
-            self.reward_fn(ctx, np.asarray(self.termination(ctx), dtype=np.int8))
-
-    def fused_planning(self) -> tuple[FusedORCAStep, np.ndarray, np.ndarray] | None:
-        """For a caller that calls the FusedORCAStep's kernel itself (`crowdnav.envs.one_call_step`):
-        the step, the humans' planned velocities (E, N, 2) and the envs where they are stale (E,), both
-        for it to update in place (and `regoal` to call after it); None where steps go another way."""
-        if isinstance(self._fused, FusedORCAStep):
-            return self._fused, self._planned, self._stale
-        return None
 
     def forget_planned(self) -> None:
         """The humans' next velocities are planned afresh (after the state was changed from outside)."""
@@ -207,22 +154,7 @@ class CrowdSimulator:
         """
         running = np.ones(self.num_envs, dtype=bool) if running is None else np.asarray(running, dtype=bool)
         action = np.asarray(action, dtype=np.float64).reshape(self.num_envs, 2)
-        if isinstance(self._fused, FusedORCAStep):  # it plans where stale and marks stale where it ran
-            result = StepResult(*self._fused.step_planning(self.state, action, self._planned, self._stale, running))
-        else:
-            if self._fused is not None:
-                human_velocity = self.planned_human_velocity(running)
-                result = StepResult(*self._fused(self.state, action, human_velocity, running))
-            else:
-                reward, outcome, terms, min_gap = self._general_step(action, running)
-                result = StepResult(reward, outcome, *episode_end(outcome), min_gap, terms)
-            self._stale |= running  # (the planned velocities of the envs that did not run stay valid)
-        self.regoal(running)
-        return result
-
-    def _general_step(self, action: np.ndarray, running: np.ndarray):
-        """Each component in turn (`crowdnav.sim.fused_step` does the default ones in one kernel)."""
-        s, dt = self.state, self.time_step
+        s = self.state
         everyone = bool(running.all())  # the common case, with fewer array operations
         if not np.isfinite(action if everyone else action[running]).all():
             raise ValueError(NONFINITE_ACTION)
@@ -233,7 +165,17 @@ class CrowdSimulator:
         if not everyone:
             outcome = (outcome * running).astype(np.int8)  # frozen envs report running
         reward, terms = self.reward_fn(ctx, outcome)
+        if not everyone:
+            reward = reward * running
+        self._move(running, everyone, human_velocity, robot_velocity, robot_heading)
+        self._stale |= running  # (the planned velocities of the envs that did not run stay valid)
+        self.regoal(running)
+        return StepResult(reward, outcome, *episode_end(outcome), ctx.min_gap, terms)
 
+    def _move(self, running: np.ndarray, everyone: bool, human_velocity: np.ndarray, robot_velocity: np.ndarray,
+              robot_heading: np.ndarray) -> None:
+        """Every agent of the running envs moves, also on the step that ends the episode."""
+        s, dt = self.state, self.time_step
         if everyone:
             s.human_velocity[:] = human_velocity
             s.robot_velocity[:] = robot_velocity
@@ -242,7 +184,6 @@ class CrowdSimulator:
             s.robot_position += robot_velocity * dt
             s.time += dt
         else:
-            reward = reward * running
             s.human_velocity[running] = human_velocity[running]
             s.robot_velocity[running] = robot_velocity[running]
             s.robot_heading[running] = robot_heading[running]
@@ -250,7 +191,6 @@ class CrowdSimulator:
             s.human_position += human_velocity * step_time[:, None, None]
             s.robot_position += robot_velocity * step_time[:, None]
             s.time += step_time
-        return reward, outcome, terms, ctx.min_gap
 
     def _context(self, robot_velocity: np.ndarray) -> StepContext:
         """The step's geometry from the current state, the robot at `robot_velocity` (E, 2)."""

@@ -9,7 +9,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from crowdnav.sim.collision import step_geometry_from_python
+from crowdnav.sim.collision import step_geometry
 from crowdnav.sim.groups import group_gaps, max_groups
 
 
@@ -41,7 +41,7 @@ def step_context(time_step: float, robot_position: np.ndarray, robot_velocity: n
     b = robot_radius.shape[0]
     gaps, min_gap, next_position = np.empty(human_radius.shape), np.empty(b), np.empty((b, 2))
     goal_distance, next_goal_distance = np.empty(b), np.empty(b)
-    step_geometry_from_python(robot_position, robot_velocity, robot_radius, robot_goal, human_position,
+    step_geometry(robot_position, robot_velocity, robot_radius, robot_goal, human_position,
                               human_velocity, human_radius, human_active, time_step, gaps, min_gap, next_position,
                               goal_distance, next_goal_distance)
     if (human_group >= 0).any():

@@ -15,8 +15,8 @@ TIME_EPS = 1e-9  # seconds; float slack when comparing elapsed time with the lim
 
 class Termination(Protocol):
     def __call__(self, ctx: StepContext) -> np.ndarray:
-        """Outcome codes (B,) int8 of the step; a function of `ctx` alone (the simulator may call
-        it once more, robot still, to compile its kernels: `CrowdSimulator.compile_step`)."""
+        """Outcome codes (B,) int8 of the step; a function of `ctx` alone (a lookahead planner calls
+        it on candidate steps)."""
         ...
 
 

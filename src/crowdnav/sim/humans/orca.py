@@ -2,21 +2,13 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
 from crowdnav.sim.humans.orca_kernel import AgentArrays, solve
 from crowdnav.sim.jit import kernel
 from crowdnav.sim.state import WorldState
-
-# From this many envs in a batch on (training batches), a kernel writes ORCA's agent arrays
-# (`fill_agents_kernel`: 1.5-2x faster than `write_agents`' NumPy, `benchmarks/bench_agent_fill.py`);
-# smaller ones (evaluate's 100 envs) keep NumPy, so that their first run compiles nothing more
-# (compiling the kernel made a first 50-human evaluation about 0.6 s longer: BENCHMARKS.md).
-FILL_KERNEL_MIN_ENVS = 512
 
 
 @dataclass(frozen=True)
@@ -45,61 +37,27 @@ class ORCAHumans:
     def velocities(self, state: WorldState, time_step: float, running: np.ndarray) -> np.ndarray:
         p, s, o = self.params, state, state.obstacles
         agents = self._agents.get(s.num_envs, s.max_humans + 1)
-        if s.num_envs >= FILL_KERNEL_MIN_ENVS:
-            fill_agents_kernel(s.human_position, s.human_velocity, s.human_radius, s.human_v_pref, s.human_active,
-                               s.human_goal, s.robot_position, s.robot_velocity, s.robot_radius, s.robot_v_pref,
-                               s.robot_visible, running, p.radius_margin, *agents)
-        else:
-            write_agents(s, running, p.radius_margin, agents)
+        fill_agents(s.human_position, s.human_velocity, s.human_radius, s.human_v_pref, s.human_active, s.human_goal,
+                    s.robot_position, s.robot_velocity, s.robot_radius, s.robot_v_pref, s.robot_visible, running,
+                    p.radius_margin, *agents)
         out = solve(agents, o, p.neighbor_dist, p.max_neighbors, p.time_horizon,
                     p.time_horizon_obst, time_step, self.threads)
         return out[:, :-1]
 
 
-def write_agents(state: WorldState, running: np.ndarray, radius_margin: float, agents: tuple[np.ndarray, ...]) -> None:
-    """`fill_agents` in NumPy into `agents` (from `AgentArrays`), for batches under
-    FILL_KERNEL_MIN_ENVS envs: the same values, and one kernel less for a first run to compile."""
-    s, n = state, state.max_humans
-    position, velocity, radius, max_speed, pref, compute, observable = agents
-    position[:, :n], position[:, n] = s.human_position, s.robot_position
-    velocity[:, :n], velocity[:, n] = s.human_velocity, s.robot_velocity
-    to_goal = s.human_goal - s.human_position
-    dist = np.hypot(to_goal[..., 0], to_goal[..., 1])
-    scale = np.where(dist > s.human_v_pref, s.human_v_pref / np.maximum(dist, 1e-12), 1.0)
-    pref[:, :n], pref[:, n] = to_goal * scale[..., None], 0.0
-    radius[:, :n], radius[:, n] = s.human_radius + radius_margin, s.robot_radius + radius_margin
-    max_speed[:, :n], max_speed[:, n] = s.human_v_pref, s.robot_v_pref
-    compute[:, :n], compute[:, n] = s.human_active & running[:, None], False
-    observable[:, :n], observable[:, n] = s.human_active, s.robot_visible
-
-
 @kernel
-def fill_agents_kernel(human_position, human_velocity, human_radius, human_v_pref, human_active, human_goal,
-                       robot_position, robot_velocity, robot_radius, robot_v_pref, robot_visible, running,
-                       radius_margin, position, velocity, radius, max_speed, pref, compute, observable):
-    """`fill_agents` called from Python (`ORCAHumans.velocities` on large batches)."""
-    fill_agents(human_position, human_velocity, human_radius, human_v_pref, human_active, human_goal,
-                robot_position, robot_velocity, robot_radius, robot_v_pref, robot_visible, running, radius_margin,
-                position, velocity, radius, max_speed, pref, compute, observable)
-
-
-# Inlined into its kernels (numba's IR), not linked: linked, its code is compiled once more in each.
-@njit(cache=True, inline="always")
 def fill_agents(human_position, human_velocity, human_radius, human_v_pref, human_active, human_goal,
                  robot_position, robot_velocity, robot_radius, robot_v_pref, robot_visible, running,
                  radius_margin, position, velocity, radius, max_speed, pref, compute, observable):
-    """Write ORCA's agent arrays (E, N + 1, ...), for kernels (`FusedORCAStep`'s): humans first,
-    toward their goals at most at v_pref (`preferred_velocity`), computed where active and running;
-    the robot last, never computed, observable when visible; radii inflated by `radius_margin`.
-    `write_agents` does the same in NumPy (`tests/test_fused_step.py` plays both, bit for bit; the
-    C library's hypot, which numba calls, is NumPy's too: `benchmarks/check_numpy_libm.py`,
-    `tests/test_kernel_math.py`)."""
+    """Write ORCA's agent arrays (E, N + 1, ...) from `AgentArrays`: humans first, toward their
+    goals at most at v_pref, computed where active and running; the robot last, never computed,
+    observable when visible; radii inflated by `radius_margin`."""
     n_envs, n = human_position.shape[0], human_position.shape[1]
     for e in range(n_envs):
         for i in range(n):
             gx = human_goal[e, i, 0] - human_position[e, i, 0]
             gy = human_goal[e, i, 1] - human_position[e, i, 1]
-            v_pref, dist = human_v_pref[e, i], math.hypot(gx, gy)
+            v_pref, dist = human_v_pref[e, i], np.hypot(gx, gy)
             scale = v_pref / max(dist, 1e-12) if dist > v_pref else 1.0
             pref[e, i, 0], pref[e, i, 1] = gx * scale, gy * scale
             for k in range(2):

@@ -16,9 +16,8 @@ import math
 import numpy as np
 from numba import njit
 
-from crowdnav.sim.compile_ahead import wait_for_child
 from crowdnav.sim.env_threads import run_over_envs
-from crowdnav.sim.jit import helper, kernel
+from crowdnav.sim.jit import kernel
 from crowdnav.sim.obstacles import ObstacleArrays
 
 RVO_EPSILON = 1e-5
@@ -32,7 +31,7 @@ def _det(ax, ay, bx, by):
     return ax * by - ay * bx
 
 
-@helper
+@kernel
 def _linear_program1(lines, line_no, radius, opt_x, opt_y, direction_opt):
     px, py, dx, dy = lines[line_no, 0], lines[line_no, 1], lines[line_no, 2], lines[line_no, 3]
     dot = px * dx + py * dy
@@ -68,7 +67,7 @@ def _linear_program1(lines, line_no, radius, opt_x, opt_y, direction_opt):
     return True, px + t * dx, py + t * dy
 
 
-@helper
+@kernel
 def _linear_program2(lines, n_lines, radius, opt_x, opt_y, direction_opt):
     """Returns (index of the first line that failed or n_lines, result x, result y)."""
     if direction_opt:
@@ -87,7 +86,7 @@ def _linear_program2(lines, n_lines, radius, opt_x, opt_y, direction_opt):
     return n_lines, rx, ry
 
 
-@helper
+@kernel
 def _linear_program3(lines, n_lines, n_obst_lines, begin_line, radius, rx, ry, proj):
     distance = 0.0
     for i in range(begin_line, n_lines):
@@ -122,7 +121,7 @@ def _linear_program3(lines, n_lines, n_obst_lines, begin_line, radius, rx, ry, p
     return rx, ry
 
 
-@helper
+@kernel
 def _obstacle_lines(px, py, vx, vy, radius, time_horizon_obst, max_speed, e,
                     o_point, o_dir, o_next, o_prev, o_convex, o_count,
                     obst_dist, obst_idx, lines):
@@ -322,7 +321,7 @@ BOUNDED_MIN_AGENTS = 8
 GRID_MIN_AGENTS = 300
 
 
-@helper
+@kernel
 def _build_grid(position, observable, e, cell_start, cell_items):
     """Bucket env e's observable agents into a uniform grid (counting sort).
 
@@ -365,7 +364,7 @@ def _build_grid(position, observable, e, cell_start, cell_items):
     return x0, y0, cell, nx, ny
 
 
-@helper
+@kernel
 def _insert_neighbor(j, d_sq, n_nb, max_neighbors, range_sq, nb_dist, nb_idx):
     """RVO2's insertAgentNeighbor for d_sq < range_sq: keep the max_neighbors closest, sorted.
 
@@ -389,7 +388,7 @@ def _insert_neighbor(j, d_sq, n_nb, max_neighbors, range_sq, nb_dist, nb_idx):
 BOUND_SLACK = 2
 
 
-@helper
+@kernel
 def _scan_neighbors(position, observable, e, i, px, py, range_sq, max_neighbors, d_row, nb_idx):
     """RVO2's k nearest neighbours of agent i at (px, py) by a scan of all agents: the
     max_neighbors closest observable others within range_sq, into nb_idx (room for every agent)
@@ -434,7 +433,7 @@ def _scan_neighbors(position, observable, e, i, px, py, range_sq, max_neighbors,
     return m if m < max_neighbors else max_neighbors
 
 
-@helper
+@kernel
 def _grid_neighbors(position, e, i, px, py, range_sq, max_neighbors, grid, cell_start, cell_items,
                     nb_dist, nb_idx):
     """Exact k-nearest search over the grid: rings of cells outward until none can be closer."""
@@ -514,7 +513,6 @@ def solve(agents: tuple[np.ndarray, ...], obstacles: ObstacleArrays, neighbor_di
     """New velocities (E, A, 2) of the computed agents among `agents` (from `AgentArrays`), zero
     for the others, with the walls of `obstacles`; on up to `threads` threads for large batches
     (`crowdnav.sim.env_threads`: the same velocities)."""
-    wait_for_child()  # (on a first run a forked child compiles this kernel: `crowdnav.envs.rollout.compile_policy`)
     out = np.zeros(agents[0].shape)
     num_envs, num_agents = out.shape[0], out.shape[1]
     walls, search = kernel_options(obstacles, num_agents, GRID_MIN_AGENTS, BOUNDED_MIN_AGENTS)

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from crowdnav.sim.jit import kernel
 
 
@@ -41,13 +43,13 @@ def social_force_velocities(position, velocity, goal, v_pref, group, compute, ob
             px, py = position[e, i, 0], position[e, i, 1]
             vx, vy = velocity[e, i, 0], velocity[e, i, 1]
             dx, dy = goal[e, i, 0] - px, goal[e, i, 1] - py
-            dist = math.hypot(dx, dy)
+            dist = np.hypot(dx, dy)
             scale = v_pref[e, i] / dist if dist > v_pref[e, i] else 1.0
             des_x, des_y = dx * scale, dy * scale
             if dist > 1e-9:
                 ex, ey = dx / dist, dy / dist
             else:
-                speed = math.hypot(vx, vy)
+                speed = np.hypot(vx, vy)
                 ex, ey = (vx / speed, vy / speed) if speed > 1e-9 else (0.0, 0.0)
             fx = (des_x - vx) / tau
             fy = (des_y - vy) / tau
@@ -60,7 +62,7 @@ def social_force_velocities(position, velocity, goal, v_pref, group, compute, ob
                     continue
                 sx, sy = velocity[e, j, 0] * step_time, velocity[e, j, 1] * step_time
                 r2x, r2y = rx - sx, ry - sy
-                n1, n2 = math.hypot(rx, ry), math.hypot(r2x, r2y)
+                n1, n2 = np.hypot(rx, ry), np.hypot(r2x, r2y)
                 if n1 < 1e-9 or n2 < 1e-9:
                     continue
                 q = (n1 + n2) ** 2 - (sx * sx + sy * sy)
@@ -71,7 +73,7 @@ def social_force_velocities(position, velocity, goal, v_pref, group, compute, ob
                 gx = mag * (rx / n1 + r2x / n2)
                 gy = mag * (ry / n1 + r2y / n2)
                 # Full weight when the other walker (direction -force) is within the field of view.
-                g_norm = math.hypot(gx, gy)
+                g_norm = np.hypot(gx, gy)
                 w = 1.0 if -(ex * gx + ey * gy) >= g_norm * cos_fov else out_of_view
                 fx += w * gx
                 fy += w * gy
@@ -84,7 +86,7 @@ def social_force_velocities(position, velocity, goal, v_pref, group, compute, ob
                 t = ((px - ax) * abx + (py - ay) * aby) / (abx * abx + aby * aby)
                 t = min(max(t, 0.0), 1.0)
                 wx, wy = px - (ax + t * abx), py - (ay + t * aby)
-                d = math.hypot(wx, wy)
+                d = np.hypot(wx, wy)
                 if d < 1e-9:
                     continue
                 mag = u0 / wall_range * math.exp(-d / wall_range)
@@ -102,7 +104,7 @@ def social_force_velocities(position, velocity, goal, v_pref, group, compute, ob
                 if others > 0:
                     # Gaze: turning the head beyond the vision field to see the others costs speed.
                     ox, oy = cx / others - px, cy / others - py
-                    o_norm = math.hypot(ox, oy)
+                    o_norm = np.hypot(ox, oy)
                     if o_norm > 1e-9 and (ex != 0.0 or ey != 0.0):
                         cos_a = min(max((ex * ox + ey * oy) / o_norm, -1.0), 1.0)
                         alpha = max(0.0, math.acos(cos_a) - group_vision)
@@ -111,21 +113,21 @@ def social_force_velocities(position, velocity, goal, v_pref, group, compute, ob
                     # Cohesion toward the centre of all members, beyond (size - 1) / 2 metres.
                     size = others + 1
                     mx, my = (cx + px) / size - px, (cy + py) / size - py
-                    m_norm = math.hypot(mx, my)
+                    m_norm = np.hypot(mx, my)
                     if m_norm > (size - 1) / 2.0:
                         fx += beta_cohesion * mx / m_norm
                         fy += beta_cohesion * my / m_norm
                     for j in range(n_agents):
                         if j != i and observable[e, j] and group[e, j] == gid:
                             rx, ry = px - position[e, j, 0], py - position[e, j, 1]
-                            d = math.hypot(rx, ry)
+                            d = np.hypot(rx, ry)
                             if 1e-9 < d < group_repulsion_dist:
                                 fx += beta_repulsion * rx / d
                                 fy += beta_repulsion * ry / d
 
             nvx, nvy = vx + fx * time_step, vy + fy * time_step
             cap = max_speed_factor * v_pref[e, i]
-            speed = math.hypot(nvx, nvy)
+            speed = np.hypot(nvx, nvy)
             if speed > cap:
                 nvx, nvy = nvx * cap / speed, nvy * cap / speed
             out[e, i, 0] = nvx

@@ -16,9 +16,7 @@ class Scenario(Protocol):
     """Draws episodes from a seeded generator.
 
     A scenario may also offer `sample_batch(rngs) -> EpisodeStarts`, the episodes of
-    `sample_episode(self, rng)` for many generators at once; the simulator then uses it for resets,
-    and where it names the numba kernel it calls (`batch_kernel`), draws a first run's few scenes
-    in Python instead of waiting for that kernel's first compile (`crowdnav.sim.simulator.PYTHON_SCENES`).
+    `sample_episode(self, rng)` for many generators at once; the simulator then uses it for resets.
     """
 
     max_humans: int

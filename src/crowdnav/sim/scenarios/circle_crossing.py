@@ -56,8 +56,6 @@ class CircleCrossing:
     def place_human(self, rng: np.random.Generator, placement: Placement, radius: float, v_pref: float) -> None:
         place_circle_crosser(rng, placement, radius, v_pref, self.config.circle_radius)
 
-    batch_kernel = staticmethod(sample_circle_crossings)  # (sim.simulator.PYTHON_SCENES)
-
     def sample_batch(self, rngs: list[np.random.Generator]) -> EpisodeStarts:
         """`sample_episode(self, rng)` for each generator, in one kernel call (the same episodes)."""
         c, n = self.config, self.config.num_humans

@@ -14,7 +14,7 @@ import math
 import numpy as np
 from numba import njit
 
-from crowdnav.sim.jit import helper, kernel
+from crowdnav.sim.jit import kernel
 from crowdnav.sim.pcg64 import next_double, uniform
 
 
@@ -27,7 +27,7 @@ def draw_attributes(words, randomize, human_radius, human_v_pref):
     return human_v_pref, human_radius
 
 
-@helper
+@kernel
 def _try_scene(words, n, circle_radius, randomize, human_radius, human_v_pref, clearance, robot_radius,
                max_attempts, restarted, budget, px, py, pr, v_prefs):
     """One draw of a scene into px, py, pr (robot first) and v_prefs; returns (placed, budget)."""

@@ -65,8 +65,6 @@ class GroupCrossing:
             groups.append(-1)
         return episode(placement, v_prefs, self.robot, np.pi / 2, groups=groups)
 
-    batch_kernel = staticmethod(sample_group_crossings)  # (sim.simulator.PYTHON_SCENES)
-
     def sample_batch(self, rngs: list[np.random.Generator]) -> EpisodeStarts:
         """`sample_episode(self, rng)` for each generator: the scenes whose first draw places
         everyone in one kernel call, the others (drawn again, with new group sizes) in Python

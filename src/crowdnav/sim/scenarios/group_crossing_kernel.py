@@ -16,12 +16,12 @@ import math
 
 import numpy as np
 
-from crowdnav.sim.jit import helper, kernel
+from crowdnav.sim.jit import kernel
 from crowdnav.sim.pcg64 import next_double
 from crowdnav.sim.scenarios.circle_crossing_kernel import draw_attributes
 
 
-@helper
+@kernel
 def _is_free(x, y, radius, count, px, py, gx, gy, pr, clearance):
     """`Placement.start_is_free`: (x, y) keeps clear of the `count` placed starts and goals."""
     for j in range(count):
@@ -33,7 +33,7 @@ def _is_free(x, y, radius, count, px, py, gx, gy, pr, clearance):
     return True
 
 
-@helper
+@kernel
 def _try_group_scene(words, sizes, n, circle_radius, randomize, human_radius, human_v_pref, clearance,
                      robot_radius, member_gap, max_attempts, single_tries, px, py, gx, gy, pr, v_prefs, groups):
     """One draw of a scene into px, py, gx, gy, pr (robot first), v_prefs and groups; returns

@@ -25,8 +25,6 @@ def place_square_crosser(rng: np.random.Generator, placement: Placement, radius:
 class SquareCrossing(CircleCrossing):
     """Robot from (0, -R) to (0, R) (R = circle_radius); humans cross a square of side `square_width`."""
 
-    batch_kernel = staticmethod(sample_square_crossings)  # (sim.simulator.PYTHON_SCENES)
-
     def sample_batch(self, rngs: list[np.random.Generator]) -> EpisodeStarts:
         """`sample_episode(self, rng)` for each generator, in one kernel call (the same episodes)."""
         c, n, k = self.config, self.config.num_humans, len(rngs)

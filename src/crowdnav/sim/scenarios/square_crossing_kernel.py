@@ -14,12 +14,12 @@ import math
 
 import numpy as np
 
-from crowdnav.sim.jit import helper, kernel
+from crowdnav.sim.jit import kernel
 from crowdnav.sim.pcg64 import next_double
 from crowdnav.sim.scenarios.circle_crossing_kernel import draw_attributes
 
 
-@helper
+@kernel
 def _try_point(words, side, width, radius, clearance, count, px, py, gx, gy, pr, with_starts, max_attempts,
                restarted, budget):
     """`rejection_sample` of `place_square_crosser`'s draw on `side`: a point clear of the placed
@@ -48,7 +48,7 @@ def _try_point(words, side, width, radius, clearance, count, px, py, gx, gy, pr,
     return False, 0.0, 0.0, budget
 
 
-@helper
+@kernel
 def _try_scene(words, n, circle_radius, width, randomize, human_radius, human_v_pref, clearance, robot_radius,
                max_attempts, restarted, budget, px, py, gx, gy, pr, v_prefs):
     """One draw of a scene into px, py, gx, gy, pr (robot first) and v_prefs; returns (placed, budget)."""
