@@ -24,12 +24,11 @@ import sys
 import time
 
 import numpy as np
-
 from bench_steady_state import STUDY_50, spread
+
 from common import host_speed, machine
 from crowdnav.envs import CrowdNavVectorEnv
 from crowdnav.sim.env_threads import default_threads
-
 
 SETTINGS = {  # name: (preset, overrides)
     "ORCA, 5": ("crowdnav", {"scenario.num_humans": 5}),

@@ -22,8 +22,8 @@ import statistics
 import time
 
 import numpy as np
-from common import machine
 
+from common import machine
 from crowdnav.presets import load_preset
 from crowdnav.sim.humans.orca import write_agents
 from crowdnav.sim.humans.orca_kernel import BOUNDED_MIN_AGENTS, GRID_MIN_AGENTS, AgentArrays, orca_velocities
@@ -42,7 +42,7 @@ def crowd_phases(humans: int, square: bool) -> list[tuple[np.ndarray, ...]]:
     radius = 20.0 * math.sqrt(humans / 50)  # a square crossing's half width
     overrides = {"scenario.num_humans": humans, "scenario.circle_radius": radius, "time_limit": None}
     if square:
-        overrides.update({"scenario.name": "square_crossing", "scenario.square_width": 2 * radius})
+        overrides.update({"scenario.type": "square_crossing", "scenario.square_width": 2 * radius})
     config = load_preset("crowdnav", overrides)
     sim = CrowdSimulator(config, ENVS)
     sim.reset(list(range(ENVS)))

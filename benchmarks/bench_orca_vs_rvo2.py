@@ -19,9 +19,9 @@ import time
 
 import numpy as np
 from bench_human_models import crowd_state
-from common import best_time, machine, print_table
 from gymnasium.vector import AutoresetMode
 
+from common import best_time, machine, print_table
 from crowdnav.envs import CrowdNavVectorEnv
 from crowdnav.policies.orca_robot import ORCARobot
 from crowdnav.sim.humans.base import preferred_velocity

@@ -17,8 +17,8 @@ import time
 from pathlib import Path
 
 import numpy as np
-from common import host_speed, machine
 
+from common import host_speed, machine
 from crowdnav.evaluation.evaluate import evaluate, split_seeds
 from crowdnav.policies import make_policy
 from crowdnav.presets import load_preset

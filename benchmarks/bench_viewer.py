@@ -25,8 +25,8 @@ sys.path.insert(0, str(ROOT / "tests"))
 sys.path.insert(0, str(Path(__file__).parent))
 
 from browser import find_browser, launch  # noqa: E402
-from common import machine, spread  # noqa: E402
 
+from common import machine, spread  # noqa: E402
 from crowdnav.cli.main import main as crowdnav  # noqa: E402
 from crowdnav.evaluation.runs import load_evaluation  # noqa: E402
 

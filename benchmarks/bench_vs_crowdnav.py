@@ -50,9 +50,9 @@ from pathlib import Path
 from typing import Callable
 
 import numpy as np
-from common import host_speed, machine
 from gymnasium.vector import AutoresetMode
 
+from common import host_speed, machine
 from crowdnav.envs import CrowdNavEnv, CrowdNavVectorEnv
 from crowdnav.policies.orca_robot import ORCARobot
 

@@ -24,7 +24,7 @@ from crowdnav.policies import make_policy
 from crowdnav.presets import load_preset
 from crowdnav.sim.metrics import episode_metrics
 from crowdnav.sim.splits import case_seed
-from crowdnav.training.ppo import STATE_FILE, RELAXED, RunState, load_ppo_config, train_ppo
+from crowdnav.training.ppo import RELAXED, STATE_FILE, RunState, load_ppo_config, train_ppo
 
 METRICS = ("success_rate", "collision_rate", "intrusion_rate", "timeout_rate", "time_to_goal")
 T_975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571}  # Student t, two-sided 95%, by degrees of freedom

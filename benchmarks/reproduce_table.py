@@ -30,7 +30,7 @@ PUBLISHED = {
 SETTINGS = {
     "invisible": {},
     "visible": {"robot.visible": True},
-    "square crossing": {"scenario.name": "square_crossing"},
+    "square crossing": {"scenario.type": "square_crossing"},
 }
 
 

@@ -10,9 +10,9 @@ import sys
 import numpy as np
 import pytest
 import yaml
+from rvo_reference import PARAMS, run_rvo2
 
 from crowdnav.cli.main import main
-from rvo_reference import PARAMS, run_rvo2
 
 SUMMARY_KEYS = {"success_rate", "collision_rate", "timeout_rate", "time_to_goal", "discounted_return",
                 "discomfort_frequency", "episodes"}
@@ -37,7 +37,7 @@ def test_evaluate_options_change_the_crowd(tmp_path):
     assert main(["evaluate", "--policy", "linear", "--episodes", "5", "--humans", "7", "--scenario",
                  "square_crossing", "--visible", "--out", str(out), "-q"]) == 0
     config = yaml.safe_load((out / "config.yaml").read_text())
-    assert config["scenario"] == config["scenario"] | {"num_humans": 7, "name": "square_crossing"}
+    assert config["scenario"] == config["scenario"] | {"num_humans": 7, "type": "square_crossing"}
     assert config["robot"]["visible"] is True
     record = np.load(out / "episodes" / "episode_100.npz")
     assert record["human_position"].shape[1] == 7
@@ -117,7 +117,7 @@ def test_simulate_with_a_robot_writes_its_track_last_and_the_outcome(tmp_path):
 @pytest.mark.parametrize("broken, field", [
     ({"humans": [{"position": [0, 0]}]}, "humans.0.goal"),
     ({"humans": [{"position": [0, 0], "goal": [1, 1], "radius": -1}]}, "humans.0.radius"),
-    ({"human_model": {"type": "orca", "neighbour_dist": 3}}, "human_model.neighbour_dist"),
+    ({"human_model": {"type": "orca", "neighbour_dist": 3}}, "human_model: 'neighbour_dist' is not a field"),
     ({"obstacles": [[0, 0, 1]]}, "obstacles.0"),
     ({"robot": {"position": [0, 0], "goal": [1, 1], "policy": "sarl9"}}, "robot.policy"),
 ])
@@ -275,7 +275,7 @@ def test_warmup_compiles_every_preset_and_policy_pair_and_marks_the_machine(tmp_
     assert warmup.kernels_compiled() and warmup.stamp_path().parent == tmp_path / "crowdnav"
     assert len(played) == len(warmup.warmup_tasks())
     assert {c.human_model.type for c in played} >= {"orca", "social_force"}
-    assert "corridor" in {c.scenario.name for c in played}  # walls
+    assert "corridor" in {c.scenario.type for c in played}  # walls
 
 
 @pytest.mark.parametrize("argv, message", [

@@ -26,16 +26,36 @@ def test_overrides_apply_dotted_keys():
 
 
 def test_unknown_key_names_the_field():
-    with pytest.raises(ConfigError, match=r"scenario\.num_human: Extra inputs are not permitted"):
+    with pytest.raises(ConfigError, match=r"scenario: 'num_human' is not a field of the scenario 'circle_crossing' "
+                                          r"\(its fields: circle_radius, human_radius, .*num_humans"):
         load_preset("crowdnav", {"scenario.num_human": 3})
+    with pytest.raises(ConfigError, match=r"'num_groups' is not a field of the scenario 'circle_crossing'"):
+        load_preset("crowdnav", {"scenario.num_groups": 3})  # a field of another scenario
+
+
+def test_an_old_key_names_its_new_place():
+    with pytest.raises(ConfigError, match=r"scenario: a scenario is named by 'type' now, not 'name'.*scenario.type"):
+        load_preset("crowdnav", {"scenario.name": "corridor"})
+
+
+def test_a_section_given_another_type_keeps_the_fields_the_new_type_has():
+    c = load_preset("group_strict", {"scenario.type": "circle_crossing"})
+    assert (c.scenario.type, c.scenario.num_humans, c.scenario.circle_radius) == ("circle_crossing", 10, 5.0)
+    assert not hasattr(c.scenario, "num_groups")
+    c = load_preset("group_strict", {"scenario.type": "corridor", "scenario.corridor_width": 5.0})
+    assert (c.scenario.num_humans, c.scenario.corridor_width, c.scenario.corridor_length) == (10, 5.0, 14.0)
+    assert load_preset("group_strict", {"human_model": "linear"}).human_model.type == "linear"  # a name alone
+    assert load_preset("crowdnav", {"robot.kinematics": "unicycle"}).robot.kinematics.type == "unicycle"
+    same = load_preset("group_strict", {"scenario.type": "group_crossing"})
+    assert same == load_preset("group_strict")  # the same type: nothing dropped
 
 
 def test_bad_value_names_the_field_and_allowed_values():
-    with pytest.raises(ConfigError, match=r"scenario\.name: .*'circle_crossing'"):
-        load_preset("crowdnav", {"scenario.name": "zigzag"})
+    with pytest.raises(ConfigError, match=r"scenario: unknown scenario 'zigzag'; choose one of \[.*'circle_crossing'"):
+        load_preset("crowdnav", {"scenario.type": "zigzag"})
     with pytest.raises(ConfigError, match=r"time_step: Input should be greater than 0"):
         load_preset("crowdnav", {"time_step": -1})
-    with pytest.raises(ConfigError, match=r"human_model: .*unknown human model type 'boids'; choose one of \[.*'linear', 'orca',.*'social_force', 'static'\]"):
+    with pytest.raises(ConfigError, match=r"human_model: .*unknown human model 'boids'; choose one of \[.*'linear', 'orca',.*'social_force', 'static'\]"):
         load_preset("crowdnav", {"human_model": {"type": "boids"}})
 
 

@@ -6,16 +6,16 @@ import multiprocessing
 
 import numpy as np
 import pytest
+from rvo_reference import PARAMS, random_scene
 
 from crowdnav.envs import CrowdNavVectorEnv
 from crowdnav.sim import env_threads
-from crowdnav.sim.config import SocialForceConfig
 from crowdnav.sim.env_threads import default_threads, env_chunks, resolve_threads, run_over_envs
+from crowdnav.sim.humans import SocialForceConfig
 from crowdnav.sim.humans import orca_kernel as orca_module
 from crowdnav.sim.humans import social_force as social_force_module
 from crowdnav.sim.humans.base import preferred_velocity
 from crowdnav.sim.obstacles import build_obstacles
-from rvo_reference import PARAMS, random_scene
 
 
 def play(preset: str, overrides: dict, threads: int, steps: int) -> tuple[list[np.ndarray], dict[str, np.ndarray]]:

@@ -6,10 +6,13 @@ import gymnasium as gym
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
-
 from gymnasium.vector import AutoresetMode
 
-from crowdnav.envs import ENV_PRESETS, CrowdNavEnv, CrowdNavVectorEnv  # registers the ids
+from crowdnav.envs import (  # registers the ids
+    ENV_PRESETS,
+    CrowdNavEnv,
+    CrowdNavVectorEnv,
+)
 from crowdnav.envs.robot_frame import to_robot_frame
 
 

@@ -69,7 +69,7 @@ def test_any_scenario_file_runs_cleanly_or_is_refused(tmp_path_factory, capsys, 
 
 
 OVERRIDE_KEYS = st.sampled_from([
-    "scenario.num_humans", "scenario.circle_radius", "scenario.name", "scenario.num_groups", "time_step",
+    "scenario.num_humans", "scenario.circle_radius", "scenario.type", "scenario.num_groups", "time_step",
     "time_limit", "robot.v_pref", "robot.radius", "robot.kinematics", "reward.success", "reward.type",
     "termination.type", "termination.intrusion", "human_model.type", "discomfort_dist", "splits.test",
     "scenario.num_human", "robot"])

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from rvo_reference import crowd_scene, one_step_errors, random_scene, run_kernel, run_rvo2
 
 pytest.importorskip("pyrvo")

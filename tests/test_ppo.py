@@ -14,7 +14,7 @@ from crowdnav.envs import CrowdNavEnv, CrowdNavVectorEnv
 from crowdnav.envs.sb3 import SB3VecEnv
 from crowdnav.policies import make_policy
 from crowdnav.presets import load_preset
-from crowdnav.training.ppo import CHECKPOINT_FILE, RunState, STATE_FILE, load_ppo_config, train_ppo, validate
+from crowdnav.training.ppo import CHECKPOINT_FILE, STATE_FILE, RunState, load_ppo_config, train_ppo, validate
 
 
 def test_sb3_helpers_work_on_crowdnav_envs():

@@ -7,7 +7,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from crowdnav.presets import load_preset
-from crowdnav.sim.config import SocialForceConfig
+from crowdnav.sim.humans import SocialForceConfig
+from crowdnav.sim.scenarios import SCENARIOS
 from crowdnav.sim.simulator import CrowdSimulator
 
 MODELS = {
@@ -24,9 +25,11 @@ MODELS = {
        humans=st.integers(4, 20), seed=st.integers(0, 10_000), randomize=st.booleans(), visible=st.booleans())
 def test_random_scenes_stay_finite_and_within_speed_caps(model, scenario, humans, seed, randomize, visible):
     overrides = {k: v for k, v in MODELS[model].items()}
-    overrides.update({"scenario.name": scenario, "scenario.num_humans": humans,
-                      "scenario.randomize_attributes": randomize, "robot.visible": visible,
-                      "scenario.num_groups": 2, "scenario.circle_radius": 8.0})  # room for 20 big humans
+    overrides.update({"scenario.type": scenario, "scenario.num_humans": humans,
+                      "scenario.randomize_attributes": randomize, "robot.visible": visible})
+    fields = SCENARIOS.config_model(scenario).model_fields
+    overrides.update({f"scenario.{k}": v for k, v in {"num_groups": 2, "circle_radius": 8.0}.items()  # room for 20
+                      if k in fields})
     config = load_preset("crowdnav", overrides)
     sim = CrowdSimulator(config, num_envs=3)
     sim.reset([seed, seed + 1, seed + 2])

@@ -10,7 +10,7 @@ from crowdnav.envs.rollout import rollout_env, run_batch
 from crowdnav.policies import make_policy
 from crowdnav.presets import load_preset
 from crowdnav.sim.outcome import COLLISION, SUCCESS, TIMEOUT
-from crowdnav.sim.scenarios.file_scenario import FixedScenario
+from crowdnav.sim.scene_file import FixedScenario
 from crowdnav.sim.simulator import Components, CrowdSimulator
 from crowdnav.sim.state import EpisodeStart
 

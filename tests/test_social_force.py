@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from crowdnav.sim.config import SocialForceConfig
+from crowdnav.sim.humans import SocialForceConfig
 from crowdnav.sim.humans.social_force import run_social_force
 
 DT = 0.25

@@ -19,8 +19,8 @@ import pytest
 import yaml
 
 from crowdnav.cli.main import main
-from crowdnav.sweeps import load_spec, run_sweep
 from crowdnav.sim.env_threads import default_threads
+from crowdnav.sweeps import load_spec, run_sweep
 from crowdnav.sweeps.cell import RESULT_FILE, RUNNING_FILE
 from crowdnav.sweeps.executors import share_cpus
 
@@ -151,7 +151,7 @@ def test_an_interrupted_sweep_resumes_without_recomputing_finished_cells(tmp_pat
     ("policy: orca\ngrid: {seed: []}\n", "grid.seed: an empty list gives no cells"),
     ("policy: orca\ngrid: {seed: [0\n", "is not valid YAML"),
     ("policy: orca\ngrid: {humans: [3]}\n", "unknown cell parameter 'humans'"),
-    ("policy: orca\ngrid: {env.scenario.num_human: [3]}\n", "scenario.num_human: Extra inputs"),
+    ("policy: orca\ngrid: {env.scenario.num_human: [3]}\n", "'num_human' is not a field of the scenario"),
     ("policy: orca\ngrid: {model: [runs/orca]}\n", "model applies to learned policies only"),
     ("policy: sarl\ngrid: {model: [no/such/run]}\n", "no model at /"),
     ("policy: sarl\ntrain: {preset: smoke}\ngrid: {model: [runs/sarl]}\n", "evaluates what it trains"),

@@ -24,7 +24,7 @@ from crowdnav.sim.humans import HUMAN_MODELS
 from crowdnav.sim.humans.base import preferred_velocity
 from crowdnav.sim.metrics import episode_metrics
 from crowdnav.sim.outcome import SUCCESS, outcome_kind, register_outcome
-from crowdnav.sim.registry import ComponentConfig
+from crowdnav.sim.registry import ComponentConfig, plain_config
 from crowdnav.sim.rewards import REWARDS
 from crowdnav.sim.simulator import Components
 from crowdnav.sim.termination import TERMINATIONS, CrowdNavTermination
@@ -96,10 +96,11 @@ class WithGoalDistance(DefaultObservation):
         return obs
 
 
-HUMAN_MODELS.register("slow_walkers", SlowWalkersConfig)(SlowWalkers)
-REWARDS.register("progress_bonus", ProgressRewardConfig)(ProgressReward)
-TERMINATIONS.register("keep_away", KeepAwayConfig)(KeepAway)
-OBSERVATIONS.register("with_goal_distance")(WithGoalDistance)
+HUMAN_MODELS.register(SlowWalkersConfig)(SlowWalkers)
+REWARDS.register(ProgressRewardConfig)(ProgressReward)
+TERMINATIONS.register(KeepAwayConfig)(KeepAway)
+OBSERVATIONS.register(plain_config("with_goal_distance", "The default observation and the goal's distance."))(
+    lambda config: WithGoalDistance())
 
 SETTING = {"human_model": {"type": "slow_walkers", "speed_factor": 0.4},
            "reward": {"type": "progress_bonus", "per_metre": 0.2},

@@ -5,7 +5,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import torch
-
 from gymnasium.vector import AutoresetMode
 
 from crowdnav.envs.observation import DefaultObservation
@@ -15,7 +14,6 @@ from crowdnav.policies.value_planner import ValuePlanner, evaluate_states
 from crowdnav.presets import load_preset
 from crowdnav.sim.simulator import CrowdSimulator, make_reward, make_termination
 from crowdnav.training.targets import discounted_returns, td_targets
-
 
 STATE_FIELDS = ("human_position", "human_velocity", "human_goal", "human_radius", "human_v_pref", "human_group",
                 "human_active", "robot_position", "robot_velocity", "robot_goal", "robot_radius", "robot_v_pref",

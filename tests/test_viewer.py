@@ -7,9 +7,9 @@ import io
 
 import numpy as np
 import pytest
+from browser import console_errors, start_browser
 from PIL import Image
 
-from browser import console_errors, start_browser
 from crowdnav.cli.main import main
 from crowdnav.evaluation.runs import load_evaluation
 from crowdnav.sim.record import load_record

@@ -14,7 +14,6 @@ from pathlib import Path
 
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
-
 from plot_scaling import seed_intervals
 
 METRICS = (("success_rate", "success"), ("collision_rate", "collision"), ("intrusion_rate", "intrusion (any)"),

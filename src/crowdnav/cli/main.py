@@ -66,16 +66,17 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
         if args.humans is not None:
             overrides["scenario.num_humans"] = args.humans
         if args.scenario is not None:
-            overrides["scenario.name"] = args.scenario
+            overrides["scenario.type"] = args.scenario
         config = load_preset(args.preset, overrides)
         seeds = split_seeds(config, args.split, args.episodes)
         set_torch_threads(args)
         policy = make_policy(args.policy, config, args.safety_space, args.model, args.lookahead)  # fails fast
+        announce_first_run()
         result = evaluate(config, policy, seeds, batch_size=args.batch_size, progress=not args.quiet)
     except ValueError as err:  # also a crowd that does not fit its scenario
         return _fail(str(err))
     visibility = "visible" if config.robot.visible else "invisible"
-    title = (f"{args.policy} on {args.preset} ({config.scenario.name}, {config.scenario.num_humans} humans, "
+    title = (f"{args.policy} on {args.preset} ({config.scenario.type}, {config.scenario.num_humans} humans, "
              f"{visibility} robot), {args.split} split")
     print(format_table(result.summary, title))
     if args.out:
@@ -95,6 +96,7 @@ def cmd_train(args: argparse.Namespace) -> int:
 
     try:
         overrides = dict(parse_override(text) for text in args.set)
+        announce_first_run()
         model = train_policy(args.policy, args.preset, overrides, args.out, resume=args.resume,
                              progress=not args.quiet, tensorboard=args.tensorboard)
     except ValueError as err:
@@ -110,6 +112,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         return _fail(f"--workers must be at least 1, got {args.workers}")
     try:
         spec = load_spec(args.spec)
+        announce_first_run()
         results = run_sweep(spec, args.out, workers=args.workers, ray_address=args.ray, progress=not args.quiet)
     except SweepSpecError as err:
         return _fail(str(err))
@@ -120,7 +123,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 def cmd_simulate(args: argparse.Namespace) -> int:
     from crowdnav.evaluation.replay import replay
     from crowdnav.sim.npz import write_npz_atomic
-    from crowdnav.sim.scenarios.file_scenario import ScenarioFileError, load_scenario_file
+    from crowdnav.sim.scene_file import ScenarioFileError, load_scenario_file
 
     if args.steps < 0:
         return _fail(f"--steps must be non-negative, got {args.steps}")
@@ -131,6 +134,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     out = Path(args.out)
     if out.is_dir():
         return _fail(f"--out {out} is a directory; give the .npz file to write")
+    announce_first_run()
     result = replay(spec, args.steps)
     arrays = {"positions": result.positions, "velocities": result.velocities}
     if result.outcome is not None:
@@ -219,8 +223,29 @@ def cmd_presets(args: argparse.Namespace) -> int:
 
     for name in preset_names():
         c = load_preset(name)
-        print(f"{name:<18}{c.scenario.name:<18}{c.scenario.num_humans:>3} humans  {c.human_model.type:<13}"
+        print(f"{name:<18}{c.scenario.type:<18}{c.scenario.num_humans:>3} humans  {c.human_model.type:<13}"
               f"robot {'visible' if c.robot.visible else 'invisible'}")
+    return 0
+
+
+def cmd_components(args: argparse.Namespace) -> int:
+    import crowdnav.envs.observation  # noqa: F401  (each import registers its kind's built-ins)
+    import crowdnav.policies  # noqa: F401
+    import crowdnav.sim.config  # noqa: F401
+    from crowdnav.plugins import loaded_plugins
+    from crowdnav.sim.registry import REGISTRIES
+
+    for kind, registry in sorted(REGISTRIES.items()):
+        print(kind)
+        for name in registry.names():
+            model = registry.config_model(name)
+            fields = " ".join(f"{field}={info.default!r}" for field, info in model.model_fields.items() if field != "type")
+            doc = (model.__doc__ or "").strip().splitlines()
+            summary = doc[0] if doc and not doc[0].startswith(("Usage docs", "!!!")) else ""
+            print(f"  {name:<18}{fields}" + (f"  # {summary}" if summary else ""))
+        print()
+    plugins = loaded_plugins()
+    print("plugins: " + (", ".join(plugins) if plugins else "none"))
     return 0
 
 
@@ -233,11 +258,10 @@ def cmd_warmup(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from crowdnav import __version__
     from crowdnav.policies import LEARNED_POLICIES, POLICIES, PPO_NAMES
     from crowdnav.sim.scenarios import SCENARIOS
     from crowdnav.sim.splits import SPLITS
-
-    from crowdnav import __version__
 
     parser = argparse.ArgumentParser(prog="crowdnav", description=__doc__)
     parser.add_argument("--version", action="version", version=f"crowdnav {__version__}")
@@ -255,7 +279,7 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--humans", type=int, default=None, help="number of humans")
     ev.add_argument("--scenario", default=None, choices=SCENARIOS.names())
     ev.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                    help="override any config field, e.g. --set scenario.circle_radius=5")
+                    help="override any config field, e.g. --set scenario.circle_radius=5 or --set human_model=linear")
     ev.add_argument("--safety-space", type=float, default=0.0, help="ORCA robot's extra radius (m)")
     ev.add_argument("--model", default=None, help="learned policies: model file or training directory "
                     "(default: the model shipped with crowdnav)")
@@ -322,33 +346,43 @@ def build_parser() -> argparse.ArgumentParser:
     pre = sub.add_parser("presets", help="list the shipped presets")
     pre.set_defaults(func=cmd_presets)
 
+    comp = sub.add_parser("components", help="list every registered component by kind, with its config fields "
+                          "and defaults (plugins included)")
+    comp.set_defaults(func=cmd_components)
+
     warm = sub.add_parser("warmup", help="compile every numba kernel once for this machine (for install scripts)")
     warm.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     warm.set_defaults(func=cmd_warmup)
     return parser
 
 
-# Commands that step the simulator: a first run on a machine compiles their kernels.
-SIMULATING = ("evaluate", "train", "sweep", "simulate")
 FIRST_RUN_NOTE = ("crowdnav: compiling its numba kernels for this machine, once (about 20-60 s; "
                   "later runs load them from numba's cache; `crowdnav warmup` compiles them all ahead)")
 
 
+_first_run: bool | None = None  # this command compiles the kernels (None: not known yet)
+
+
+def announce_first_run() -> None:
+    """Before a command's simulation starts: say so if this machine has not compiled the kernels yet."""
+    global _first_run
+    from crowdnav.evaluation.warmup import kernels_compiled
+
+    _first_run = not kernels_compiled()
+    if _first_run:
+        print(FIRST_RUN_NOTE, file=sys.stderr, flush=True)
+
+
 def main(argv: list[str] | None = None) -> int:
+    global _first_run
     args = build_parser().parse_args(argv)
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING, format="%(levelname)s %(message)s")
-    first_run = False
-    if args.command in SIMULATING:
-        from crowdnav.evaluation.warmup import kernels_compiled
-
-        first_run = not kernels_compiled()
-        if first_run:
-            print(FIRST_RUN_NOTE, file=sys.stderr, flush=True)
+    _first_run = None
     try:
         status = args.func(args)
     except OSError as err:  # an unwritable or vanished path met while working: a message, not a traceback
         return _fail(f"{err.filename or 'file'}: {err.strerror}" if err.strerror else str(err))
-    if first_run and status == 0:
+    if _first_run and status == 0:
         from crowdnav.evaluation.warmup import mark_compiled
 
         mark_compiled()

@@ -46,4 +46,4 @@ def action_table(config: SimConfig, action_type: str) -> np.ndarray | None:
     if action_type == "continuous":
         return None
     robot = config.robot
-    return holonomic_lattice(robot.v_pref) if robot.kinematics == "holonomic" else unicycle_lattice(robot.v_pref)
+    return holonomic_lattice(robot.v_pref) if robot.kinematics.type == "holonomic" else unicycle_lattice(robot.v_pref)

@@ -19,7 +19,7 @@ from gymnasium import spaces
 
 from crowdnav.sim.groups import reduce_groups
 from crowdnav.sim.record import EpisodeRecord
-from crowdnav.sim.registry import Registry
+from crowdnav.sim.registry import Registry, plain_config
 from crowdnav.sim.state import WorldState
 
 ROBOT_FIELDS = ("px", "py", "vx", "vy", "radius", "gx", "gy", "v_pref", "heading")
@@ -136,8 +136,9 @@ class GroupObservation(DefaultObservation):
         return obs
 
 
-OBSERVATIONS.register("humans")(DefaultObservation)
-OBSERVATIONS.register("groups")(GroupObservation)
+OBSERVATIONS.register(plain_config("humans", DefaultObservation.__doc__))(lambda config: DefaultObservation())
+OBSERVATIONS.register(plain_config("groups", "GroupNav's reduced state, one row per walking group."))(
+    lambda config: GroupObservation())
 
 
 def make_observation(observation: str | ObservationBuilder) -> ObservationBuilder:

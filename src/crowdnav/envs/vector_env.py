@@ -15,7 +15,13 @@ from gymnasium.vector import AutoresetMode
 from gymnasium.vector.utils import batch_space
 
 from crowdnav.envs.actions import action_table, continuous_space
-from crowdnav.envs.observation import PRIVILEGED_KEY, BIG, ObservationBuilder, make_observation, unbatch
+from crowdnav.envs.observation import (
+    BIG,
+    PRIVILEGED_KEY,
+    ObservationBuilder,
+    make_observation,
+    unbatch,
+)
 from crowdnav.presets import load_preset
 from crowdnav.sim.config import SimConfig
 from crowdnav.sim.obstacles import build_obstacles
@@ -107,7 +113,7 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
             space = gym.spaces.Dict({**space.spaces, PRIVILEGED_KEY: gym.spaces.Box(-BIG, BIG, (humans, 2), np.float64)})
         self.single_observation_space = space
         if self.actions is None:
-            self.single_action_space = continuous_space(self.config.robot.kinematics, self.config.robot.v_pref)
+            self.single_action_space = continuous_space(self.config.robot.kinematics.type, self.config.robot.v_pref)
         else:
             self.single_action_space = gym.spaces.Discrete(len(self.actions))
         self.observation_space = batch_space(self.single_observation_space, num_envs)

@@ -6,9 +6,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-from crowdnav.envs.rollout import run_batch, rollout_env
+from crowdnav.envs.rollout import rollout_env, run_batch
 from crowdnav.policies import make_policy
-from crowdnav.sim.scenarios.file_scenario import FixedScenario, ScenarioFile
+from crowdnav.sim.scene_file import FixedScenario, ScenarioFile
 from crowdnav.sim.simulator import Components, CrowdSimulator, make_human_model
 
 

@@ -11,55 +11,57 @@ from crowdnav.policies.orca_robot import ORCARobot
 from crowdnav.policies.social_force_robot import SocialForceRobot
 from crowdnav.policies.straight_line import StraightLineRobot
 from crowdnav.policies.transition import TransitionName
-from crowdnav.sim.config import ORCAConfig, SimConfig, SocialForceConfig
-from crowdnav.sim.humans import orca_params
-from crowdnav.sim.registry import Registry
+from crowdnav.sim.config import SimConfig
+from crowdnav.sim.humans import ORCAConfig, SocialForceConfig, orca_params
+from crowdnav.sim.registry import ComponentConfig, Registry, plain_config
 from crowdnav.sim.simulator import Components, make_reward, make_termination
 
 if TYPE_CHECKING:
     from crowdnav.policies.value_planner import ValuePlanner
 
-# A factory takes the setting and the keyword options of `make_policy`.
+# A factory takes its (fieldless) section, the setting and the keyword options of `make_policy`.
 POLICIES: Registry[RobotPolicy] = Registry("policy")
 SCRIPTED_POLICIES = ("orca", "social_force", "linear")
 LEARNED_POLICIES = ("cadrl", "lstm_rl", "sarl", "lm_sarl")
 
 
-@POLICIES.register("orca")
-def _orca(config: SimConfig, safety_space: float = 0.0, **_: Any) -> ORCARobot:
+@POLICIES.register(plain_config("orca", "The ORCA robot (CrowdNav's baseline)."))
+def _orca(_: ComponentConfig, config: SimConfig, safety_space: float = 0.0, **__: Any) -> ORCARobot:
     """ORCA with the humans' parameters when they walk by ORCA, CrowdNav's defaults otherwise."""
     orca = config.human_model if config.human_model.type == "orca" else ORCAConfig()
-    return ORCARobot(config.time_step, orca_params(orca), safety_space, config.robot.kinematics)
+    return ORCARobot(config.time_step, orca_params(orca), safety_space, config.robot.kinematics.type)
 
 
-@POLICIES.register("social_force")
-def _social_force(config: SimConfig, **_: Any) -> SocialForceRobot:
+@POLICIES.register(plain_config("social_force", "A robot moved by the social force model."))
+def _social_force(_: ComponentConfig, config: SimConfig, **__: Any) -> SocialForceRobot:
     sf = config.human_model if config.human_model.type == "social_force" else SocialForceConfig()
-    return SocialForceRobot(config.time_step, sf, config.robot.kinematics)
+    return SocialForceRobot(config.time_step, sf, config.robot.kinematics.type)
 
 
-@POLICIES.register("linear")
-def _linear(config: SimConfig, **_: Any) -> StraightLineRobot:
-    return StraightLineRobot(config.robot.kinematics)
+@POLICIES.register(plain_config("linear", "Straight to the goal at v_pref, ignoring everyone."))
+def _linear(_: ComponentConfig, config: SimConfig, **__: Any) -> StraightLineRobot:
+    return StraightLineRobot(config.robot.kinematics.type)
 
 
 def _learned(name: str) -> Callable[..., ValuePlanner]:
-    def build(config: SimConfig, model: str | Path | None = None, lookahead: TransitionName | None = None,
-              components: Components | None = None, **_: Any) -> ValuePlanner:
+    def build(_: ComponentConfig, config: SimConfig, model: str | Path | None = None,
+              lookahead: TransitionName | None = None, components: Components | None = None, **__: Any) -> ValuePlanner:
         return load_planner(name, config, model, lookahead, components)
 
     return build
 
 
 for _name in LEARNED_POLICIES:
-    POLICIES.register(_name)(_learned(_name))
+    POLICIES.register(plain_config(_name, f"{_name.upper()}'s value network, planning one step ahead."))(_learned(_name))
 
 PPO_NAMES = ("ppo", "ppo_group")
 
 
 def _ppo(name: str) -> Callable[..., RobotPolicy]:
-    def build(config: SimConfig, model: str | Path | None = None, **_: Any) -> RobotPolicy:
-        from crowdnav.policies.ppo_policy import load_ppo  # Stable-Baselines3 only when asked for
+    def build(_: ComponentConfig, config: SimConfig, model: str | Path | None = None, **__: Any) -> RobotPolicy:
+        from crowdnav.policies.ppo_policy import (
+            load_ppo,  # Stable-Baselines3 only when asked for
+        )
 
         path = Path(model) if model is not None else pretrained_path(name)
         if model is None and not path.exists():
@@ -71,7 +73,7 @@ def _ppo(name: str) -> Callable[..., RobotPolicy]:
 
 
 for _name in PPO_NAMES:
-    POLICIES.register(_name)(_ppo(_name))
+    POLICIES.register(plain_config(_name, f"A PPO actor-critic ({_name})."))(_ppo(_name))
 
 
 def make_policy(name: str, config: SimConfig, safety_space: float = 0.0, model: str | Path | None = None,
@@ -91,10 +93,12 @@ def make_policy(name: str, config: SimConfig, safety_space: float = 0.0, model: 
 
 def load_planner(name: str, config: SimConfig, model: str | Path | None = None,
                  lookahead: TransitionName | None = None, components: Components | None = None) -> ValuePlanner:
-    from crowdnav.policies.model_files import load_model  # torch only for the learned robots
+    from crowdnav.policies.model_files import (
+        load_model,  # torch only for the learned robots
+    )
     from crowdnav.policies.value_planner import ValuePlanner
 
-    if config.robot.kinematics != "holonomic":
+    if config.robot.kinematics.type != "holonomic":
         raise ValueError(f"the {name} planner supports holonomic robots only")
     path = Path(model) if model is not None else pretrained_path(name)
     if model is None and not path.exists():

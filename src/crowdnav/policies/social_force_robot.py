@@ -6,7 +6,7 @@ import numpy as np
 
 from crowdnav.envs.observation import HUMAN
 from crowdnav.policies.base import robot_fields, velocity_to_action
-from crowdnav.sim.config import SocialForceConfig
+from crowdnav.sim.humans import SocialForceConfig
 from crowdnav.sim.humans.social_force import run_social_force
 
 

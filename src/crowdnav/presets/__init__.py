@@ -8,7 +8,7 @@ from typing import Any
 import yaml
 from pydantic import ValidationError
 
-from crowdnav.sim.config import SimConfig
+from crowdnav.sim.config import SECTIONS, SimConfig
 
 
 class ConfigError(ValueError):
@@ -34,9 +34,16 @@ def parse_override(text: str) -> tuple[str, Any]:
 
 
 def apply_overrides(data: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any]:
-    """Set dotted keys in a nested dict (a copy)."""
+    """Set dotted keys in a nested dict (a copy). An override that gives a component section
+    another type (`scenario.type=corridor`, or `human_model=linear`) keeps only the fields of the
+    old section that the new type also has."""
     out = yaml.safe_load(yaml.safe_dump(data))
     for key, value in overrides.items():
+        section, retyped = (key[: -len(".type")], value) if key.endswith(".type") else (key, value)
+        if section in SECTIONS and (key != section or not isinstance(value, dict)):
+            _retype(out, section, retyped)
+            if key == section and isinstance(value, str):
+                continue
         node = out
         *parents, leaf = key.split(".")
         for part in parents:
@@ -48,6 +55,28 @@ def apply_overrides(data: dict[str, Any], overrides: dict[str, Any]) -> dict[str
             node = child
         node[leaf] = value
     return out
+
+
+def _retype(data: dict[str, Any], section: str, new_type: Any) -> None:
+    """Give the component section at dotted `section` of `data` the type `new_type`, in place,
+    keeping the old fields the new type's config also has (an unknown type is left for validation
+    to name)."""
+    *parents, leaf = section.split(".")
+    node = data
+    for part in parents:
+        node = node.setdefault(part, {})
+        if not isinstance(node, dict):
+            return
+    old = node.get(leaf)
+    old = {"type": old} if isinstance(old, str) else old if isinstance(old, dict) else {}
+    registry = SECTIONS[section]
+    if old.get("type", registry.default) == new_type:
+        return
+    try:
+        fields = registry.config_model(new_type).model_fields if isinstance(new_type, str) else {}
+    except ValueError:
+        fields = {}
+    node[leaf] = {"type": new_type, **{k: v for k, v in old.items() if k in fields and k != "type"}}
 
 
 def validate(data: dict[str, Any], source: str) -> SimConfig:

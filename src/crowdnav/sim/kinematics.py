@@ -6,7 +6,7 @@ from typing import Protocol
 
 import numpy as np
 
-from crowdnav.sim.registry import Registry
+from crowdnav.sim.registry import Registry, plain_config
 
 
 class Kinematics(Protocol):
@@ -38,6 +38,8 @@ class Unicycle:
         return velocity, new_heading
 
 
-KINEMATICS: Registry[Kinematics] = Registry("kinematics")
-KINEMATICS.register("holonomic")(Holonomic)
-KINEMATICS.register("unicycle")(Unicycle)
+KINEMATICS: Registry[Kinematics] = Registry("kinematics", default="holonomic")
+HolonomicConfig = plain_config("holonomic", Holonomic.__doc__)
+UnicycleConfig = plain_config("unicycle", Unicycle.__doc__)
+KINEMATICS.register(HolonomicConfig)(lambda config: Holonomic())
+KINEMATICS.register(UnicycleConfig)(lambda config: Unicycle())

@@ -27,7 +27,13 @@ from crowdnav.sim.outcome import episode_end
 from crowdnav.sim.rewards import REWARDS, RewardFn
 from crowdnav.sim.scenarios import Scenario, make_scenario
 from crowdnav.sim.scenarios.base import sample_episode
-from crowdnav.sim.state import WorldState, empty_state, load_episode, load_episodes, rebuild_obstacles
+from crowdnav.sim.state import (
+    WorldState,
+    empty_state,
+    load_episode,
+    load_episodes,
+    rebuild_obstacles,
+)
 from crowdnav.sim.step_context import StepContext, step_context
 from crowdnav.sim.termination import TERMINATIONS, Termination
 

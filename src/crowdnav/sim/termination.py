@@ -20,7 +20,7 @@ class Termination(Protocol):
         ...
 
 
-TERMINATIONS: Registry[Termination] = Registry("termination")
+TERMINATIONS: Registry[Termination] = Registry("termination", default="crowdnav")
 
 
 class CrowdNavTerminationConfig(ComponentConfig):
@@ -48,7 +48,7 @@ class CrowdNavTermination:
         return outcome.astype(np.int8)
 
 
-@TERMINATIONS.register("crowdnav", CrowdNavTerminationConfig)
+@TERMINATIONS.register(CrowdNavTerminationConfig)
 def _crowdnav(config: CrowdNavTerminationConfig) -> Termination:
     return CrowdNavTermination()
 
@@ -83,6 +83,6 @@ class GroupTermination:
         return outcome
 
 
-@TERMINATIONS.register("groups", GroupTerminationConfig)
+@TERMINATIONS.register(GroupTerminationConfig)
 def _groups(config: GroupTerminationConfig) -> Termination:
     return GroupTermination(config.intrusion == "end")

@@ -24,9 +24,10 @@ from tqdm.auto import tqdm
 import crowdnav
 from crowdnav.envs.observation import record_observations
 from crowdnav.envs.rollout import episode_steps, rollout_env, run_batch, run_episodes
-from crowdnav.policies.features import ROBOT_DIM, joint_features
-from crowdnav.policies.networks import make_network
 from crowdnav.policies import make_policy
+from crowdnav.policies.features import ROBOT_DIM, joint_features
+from crowdnav.policies.model_files import MODEL_FILE, save_atomic, save_model
+from crowdnav.policies.networks import make_network
 from crowdnav.policies.value_planner import ValuePlanner, evaluate_states
 from crowdnav.presets import load_preset
 from crowdnav.sim.config import SimConfig
@@ -35,7 +36,6 @@ from crowdnav.sim.record import EpisodeRecord
 from crowdnav.sim.scenarios import make_scenario
 from crowdnav.sim.simulator import Components, make_reward, make_termination
 from crowdnav.sim.splits import case_seed, random_train_seed
-from crowdnav.policies.model_files import MODEL_FILE, save_atomic, save_model
 from crowdnav.training.checkpoint import read_checkpoint
 from crowdnav.training.config import TrainConfig
 from crowdnav.training.replay import Batch, ReplayMemory

@@ -31,17 +31,14 @@ target_setting:
   time_limit: 30.0
   gamma: 0.9
   scenario:
-    name: group_crossing
+    type: group_crossing
     num_humans: 10
     circle_radius: 5.0
-    square_width: 10.0
     human_radius: 0.3
     human_v_pref: 1.0
     randomize_attributes: false
     spawn_clearance: 0.2
     num_groups: 3
-    corridor_length: 14.0
-    corridor_width: 4.0
   human_model:
     type: social_force
     relaxation_time: 0.5
@@ -63,7 +60,8 @@ target_setting:
     radius: 0.3
     v_pref: 1.0
     visible: true
-    kinematics: holonomic
+    kinematics:
+      type: holonomic
   reward:
     type: crowdnav
     success: 1.0

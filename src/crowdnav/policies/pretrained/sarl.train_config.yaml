@@ -35,17 +35,13 @@ train_setting:
   time_limit: 24.0
   gamma: 0.9
   scenario:
-    name: circle_crossing
+    type: circle_crossing
     num_humans: 5
     circle_radius: 4.0
-    square_width: 10.0
     human_radius: 0.3
     human_v_pref: 1.0
     randomize_attributes: false
     spawn_clearance: 0.2
-    num_groups: 2
-    corridor_length: 14.0
-    corridor_width: 4.0
   human_model:
     type: orca
     neighbor_dist: 10.0
@@ -57,7 +53,8 @@ train_setting:
     radius: 0.3
     v_pref: 1.0
     visible: false
-    kinematics: holonomic
+    kinematics:
+      type: holonomic
   reward:
     type: crowdnav
     success: 1.0
@@ -76,17 +73,13 @@ eval_setting:
   time_limit: 24.0
   gamma: 0.9
   scenario:
-    name: circle_crossing
+    type: circle_crossing
     num_humans: 5
     circle_radius: 4.0
-    square_width: 10.0
     human_radius: 0.3
     human_v_pref: 1.0
     randomize_attributes: false
     spawn_clearance: 0.2
-    num_groups: 2
-    corridor_length: 14.0
-    corridor_width: 4.0
   human_model:
     type: orca
     neighbor_dist: 10.0
@@ -98,7 +91,8 @@ eval_setting:
     radius: 0.3
     v_pref: 1.0
     visible: false
-    kinematics: holonomic
+    kinematics:
+      type: holonomic
   reward:
     type: crowdnav
     success: 1.0

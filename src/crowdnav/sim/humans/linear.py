@@ -4,8 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from crowdnav.sim.humans.base import preferred_velocity
+from crowdnav.sim.humans.base import HUMAN_MODELS, preferred_velocity
+from crowdnav.sim.registry import plain_config
 from crowdnav.sim.state import WorldState
+
+LinearConfig = plain_config("linear", "Humans keep walking at v_pref straight toward their goals, ignoring everyone.")
+StaticConfig = plain_config("static", "Humans stand still.")
 
 
 class LinearHumans:
@@ -21,3 +25,7 @@ class StaticHumans:
 
     def velocities(self, state: WorldState, time_step: float, running: np.ndarray) -> np.ndarray:
         return np.zeros_like(state.human_position)
+
+
+HUMAN_MODELS.register(LinearConfig)(lambda config: LinearHumans())
+HUMAN_MODELS.register(StaticConfig)(lambda config: StaticHumans())

@@ -3,12 +3,27 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
+from pydantic import Field, PositiveFloat, PositiveInt
 
+from crowdnav.sim.humans.base import HUMAN_MODELS
 from crowdnav.sim.humans.orca_kernel import AgentArrays, solve
 from crowdnav.sim.jit import kernel
+from crowdnav.sim.registry import ComponentConfig
 from crowdnav.sim.state import WorldState
+
+
+class ORCAConfig(ComponentConfig):
+    """ORCA humans (RVO2 parameters; distances in metres, horizons in seconds)."""
+
+    type: Literal["orca"] = "orca"
+    neighbor_dist: PositiveFloat = 10.0
+    max_neighbors: PositiveInt = 10
+    time_horizon: PositiveFloat = 5.0
+    time_horizon_obst: PositiveFloat = 5.0
+    radius_margin: float = Field(0.01, ge=0.0)
 
 
 @dataclass(frozen=True)
@@ -20,6 +35,11 @@ class ORCAParams:
     time_horizon: float = 5.0
     time_horizon_obst: float = 5.0
     radius_margin: float = 0.01  # CrowdNav inflates every radius by this much inside ORCA
+
+
+def orca_params(config: ORCAConfig) -> ORCAParams:
+    return ORCAParams(config.neighbor_dist, config.max_neighbors, config.time_horizon, config.time_horizon_obst,
+                      config.radius_margin)
 
 
 class ORCAHumans:
@@ -43,6 +63,11 @@ class ORCAHumans:
         out = solve(agents, o, p.neighbor_dist, p.max_neighbors, p.time_horizon,
                     p.time_horizon_obst, time_step, self.threads)
         return out[:, :-1]
+
+
+@HUMAN_MODELS.register(ORCAConfig)
+def _orca(config: ORCAConfig) -> ORCAHumans:
+    return ORCAHumans(orca_params(config))
 
 
 @kernel

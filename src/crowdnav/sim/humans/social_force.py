@@ -2,12 +2,40 @@
 
 from __future__ import annotations
 
-import numpy as np
+from typing import Literal
 
-from crowdnav.sim.config import SocialForceConfig
+import numpy as np
+from pydantic import Field, PositiveFloat
+
 from crowdnav.sim.env_threads import run_over_envs
+from crowdnav.sim.humans.base import HUMAN_MODELS
 from crowdnav.sim.humans.social_force_kernel import social_force_velocities
+from crowdnav.sim.registry import ComponentConfig
 from crowdnav.sim.state import WorldState
+
+
+class SocialForceConfig(ComponentConfig):
+    """Social force (Helbing & Molnár 1995) with walking groups (Moussaïd et al. 2010).
+
+    Forces in m/s² per unit mass; distances in metres; times in seconds.
+    """
+
+    type: Literal["social_force"] = "social_force"
+    relaxation_time: PositiveFloat = 0.5  # tau: how fast walkers reach their desired velocity
+    repulsion_strength: PositiveFloat = 2.1  # V0 of the elliptical human-human potential
+    repulsion_range: PositiveFloat = 0.3  # sigma
+    step_time: PositiveFloat = 2.0  # delta t of the elliptical potential's step
+    interaction_range: PositiveFloat = 4.0  # pairs farther apart are skipped (force < 1e-3 m/s² at 1 m/s)
+    wall_strength: PositiveFloat = 10.0  # U0
+    wall_range: PositiveFloat = 0.2  # R
+    fov_half_angle: float = Field(100.0, gt=0.0, le=180.0)  # degrees
+    out_of_view_factor: float = Field(0.5, ge=0.0, le=1.0)
+    max_speed_factor: PositiveFloat = 1.3  # speed cap = factor * v_pref
+    group_gaze: float = Field(4.0, ge=0.0)  # beta1
+    group_cohesion: float = Field(3.0, ge=0.0)  # beta2
+    group_repulsion: float = Field(1.0, ge=0.0)  # beta3
+    group_repulsion_dist: PositiveFloat = 0.55
+    group_vision_half_angle: float = Field(90.0, gt=0.0, le=180.0)  # degrees
 
 
 def run_social_force(config: SocialForceConfig, position: np.ndarray, velocity: np.ndarray, goal: np.ndarray,
@@ -53,3 +81,6 @@ class SocialForceHumans:
         out = run_social_force(self.config, position, velocity, goal, v_pref, group, compute, observable,
                                state.walls, state.wall_active, time_step, self.threads)
         return out[:, :-1]
+
+
+HUMAN_MODELS.register(SocialForceConfig)(SocialForceHumans)

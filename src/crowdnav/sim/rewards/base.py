@@ -17,4 +17,4 @@ class RewardFn(Protocol):
         ...
 
 
-REWARDS: Registry[RewardFn] = Registry("reward")
+REWARDS: Registry[RewardFn] = Registry("reward", default="crowdnav")

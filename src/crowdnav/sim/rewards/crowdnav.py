@@ -45,6 +45,6 @@ class CrowdNavReward:
         return success + collision + discomfort, terms
 
 
-@REWARDS.register("crowdnav", CrowdNavRewardConfig)
+@REWARDS.register(CrowdNavRewardConfig)
 def _crowdnav(config: CrowdNavRewardConfig) -> CrowdNavReward:
     return CrowdNavReward(config.success, config.collision, config.discomfort_dist, config.discomfort_factor)

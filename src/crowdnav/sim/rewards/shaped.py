@@ -74,5 +74,5 @@ class SmoothAvoidReward:
         return sum(terms.values()), terms
 
 
-REWARDS.register("progress", ProgressRewardConfig)(ProgressReward)
-REWARDS.register("smooth_avoid", SmoothAvoidRewardConfig)(SmoothAvoidReward)
+REWARDS.register(ProgressRewardConfig)(ProgressReward)
+REWARDS.register(SmoothAvoidRewardConfig)(SmoothAvoidReward)

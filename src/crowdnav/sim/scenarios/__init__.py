@@ -1,25 +1,24 @@
-"""Seeded episode generators, registered by the name in `ScenarioConfig.name` (`SCENARIOS`).
+"""Seeded episode generators, each registered in `SCENARIOS` with the config section it owns.
 
-A factory takes `(ScenarioConfig, RobotConfig)` and returns a `Scenario`.
+A factory takes `(its config, RobotConfig)` and returns a `Scenario`.
 """
 
 from __future__ import annotations
 
-from crowdnav.sim.config import RobotConfig, ScenarioConfig
-from crowdnav.sim.scenarios.base import SCENARIOS, Scenario
-from crowdnav.sim.scenarios.circle_crossing import CircleCrossing
-from crowdnav.sim.scenarios.corridor import Corridor
-from crowdnav.sim.scenarios.group_crossing import GroupCrossing
-from crowdnav.sim.scenarios.mixed import Mixed
-from crowdnav.sim.scenarios.square_crossing import SquareCrossing
-
-for _name, _scenario in {"circle_crossing": CircleCrossing, "square_crossing": SquareCrossing, "mixed": Mixed,
-                         "group_crossing": GroupCrossing, "corridor": Corridor}.items():
-    SCENARIOS.register(_name)(_scenario)
+from crowdnav.sim.registry import ComponentConfig
+from crowdnav.sim.robot import RobotConfig
+from crowdnav.sim.scenarios.base import SCENARIOS, CrowdConfig, Scenario
+from crowdnav.sim.scenarios.circle_crossing import CircleCrossing, CircleCrossingConfig
+from crowdnav.sim.scenarios.corridor import Corridor, CorridorConfig
+from crowdnav.sim.scenarios.group_crossing import GroupCrossing, GroupCrossingConfig
+from crowdnav.sim.scenarios.mixed import Mixed, MixedConfig
+from crowdnav.sim.scenarios.square_crossing import SquareCrossing, SquareCrossingConfig
 
 
-def make_scenario(config: ScenarioConfig, robot: RobotConfig) -> Scenario:
-    return SCENARIOS.build(config.name, config, robot)
+def make_scenario(config: ComponentConfig, robot: RobotConfig) -> Scenario:
+    return SCENARIOS.build(config, robot)
 
 
-__all__ = ["Scenario", "SCENARIOS", "make_scenario"]
+__all__ = ["Scenario", "SCENARIOS", "CrowdConfig", "make_scenario", "CircleCrossing", "CircleCrossingConfig",
+           "SquareCrossing", "SquareCrossingConfig", "GroupCrossing", "GroupCrossingConfig", "Mixed", "MixedConfig",
+           "Corridor", "CorridorConfig"]

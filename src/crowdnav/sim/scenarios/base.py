@@ -6,10 +6,21 @@ from contextvars import ContextVar
 from typing import Callable, Protocol, TypeVar
 
 import numpy as np
+from pydantic import Field, PositiveFloat
 
-from crowdnav.sim.config import RobotConfig, ScenarioConfig
-from crowdnav.sim.registry import Registry
+from crowdnav.sim.registry import ComponentConfig, Registry
+from crowdnav.sim.robot import RobotConfig
 from crowdnav.sim.state import EpisodeStart
+
+
+class CrowdConfig(ComponentConfig):
+    """What every scenario's section holds: the crowd. Sizes in metres, speeds in m/s."""
+
+    num_humans: int = Field(5, ge=0)
+    human_radius: PositiveFloat = 0.3
+    human_v_pref: PositiveFloat = 1.0
+    randomize_attributes: bool = False  # v_pref ~ U(0.5, 1.5), radius ~ U(0.3, 0.5), as CrowdNav
+    spawn_clearance: float = Field(0.2, ge=0.0)  # extra gap between sampled starts and goals
 
 
 class Scenario(Protocol):
@@ -31,7 +42,7 @@ class Scenario(Protocol):
         ...
 
 
-SCENARIOS: Registry[Scenario] = Registry("scenario")
+SCENARIOS: Registry[Scenario] = Registry("scenario")  # factories take (config, RobotConfig)
 MAX_ATTEMPTS = 10_000  # tries for one agent before the scene is drawn again
 RESTART_BUDGET = 20 * MAX_ATTEMPTS  # tries for all the redraws of one scene
 T = TypeVar("T")
@@ -212,7 +223,7 @@ def _distance(points: np.ndarray, point: np.ndarray) -> np.ndarray:
     return np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1])
 
 
-def human_attributes(rng: np.random.Generator, config: ScenarioConfig) -> tuple[float, float]:
+def human_attributes(rng: np.random.Generator, config: CrowdConfig) -> tuple[float, float]:
     """(radius, v_pref) of a new human; CrowdNav's random attributes when enabled."""
     if config.randomize_attributes:
         v_pref = rng.uniform(0.5, 1.5)

@@ -2,12 +2,24 @@
 
 from __future__ import annotations
 
-import numpy as np
+from typing import Literal
 
-from crowdnav.sim.config import RobotConfig, ScenarioConfig
+import numpy as np
+from pydantic import PositiveFloat
+
 from crowdnav.sim.pcg64 import read_state, write_state
-from crowdnav.sim.scenarios.base import (MAX_ATTEMPTS, RESTART_BUDGET, Placement, crowded_error, episode,
-                                         human_attributes, rejection_sample_blocks)
+from crowdnav.sim.robot import RobotConfig
+from crowdnav.sim.scenarios.base import (
+    MAX_ATTEMPTS,
+    RESTART_BUDGET,
+    SCENARIOS,
+    CrowdConfig,
+    Placement,
+    crowded_error,
+    episode,
+    human_attributes,
+    rejection_sample_blocks,
+)
 from crowdnav.sim.scenarios.circle_crossing_kernel import sample_circle_crossings
 from crowdnav.sim.state import EpisodeStart, EpisodeStarts
 
@@ -34,12 +46,17 @@ def place_circle_crosser(rng: np.random.Generator, placement: Placement, radius:
     placement.add(position, -position, radius)
 
 
+class CircleCrossingConfig(CrowdConfig):
+    type: Literal["circle_crossing"] = "circle_crossing"
+    circle_radius: PositiveFloat = 4.0
+
+
 class CircleCrossing:
     """Robot from (0, -R) to (0, R); humans cross the circle of radius R (CrowdNav default 4 m)."""
 
     max_walls = 0
 
-    def __init__(self, config: ScenarioConfig, robot: RobotConfig) -> None:
+    def __init__(self, config: CircleCrossingConfig, robot: RobotConfig) -> None:
         self.config, self.robot = config, robot
         self.max_humans = config.num_humans
 
@@ -83,3 +100,6 @@ class CircleCrossing:
     def new_goal(self, rng: np.random.Generator, position: np.ndarray) -> np.ndarray:
         angle = rng.random() * 2 * np.pi
         return self.config.circle_radius * np.array([np.cos(angle), np.sin(angle)])
+
+
+SCENARIOS.register(CircleCrossingConfig)(CircleCrossing)

@@ -2,13 +2,29 @@
 
 from __future__ import annotations
 
-import numpy as np
+from typing import Literal
 
-from crowdnav.sim.config import RobotConfig, ScenarioConfig
-from crowdnav.sim.scenarios.base import Placement, episode, human_attributes, rejection_sample
+import numpy as np
+from pydantic import PositiveFloat
+
+from crowdnav.sim.robot import RobotConfig
+from crowdnav.sim.scenarios.base import (
+    SCENARIOS,
+    CrowdConfig,
+    Placement,
+    episode,
+    human_attributes,
+    rejection_sample,
+)
 from crowdnav.sim.state import EpisodeStart
 
 END_MARGIN = 1.0  # metres between a corridor end and the starts/goals near it
+
+
+class CorridorConfig(CrowdConfig):
+    type: Literal["corridor"] = "corridor"
+    corridor_length: PositiveFloat = 14.0
+    corridor_width: PositiveFloat = 4.0
 
 
 class Corridor:
@@ -16,7 +32,7 @@ class Corridor:
 
     max_walls = 2
 
-    def __init__(self, config: ScenarioConfig, robot: RobotConfig) -> None:
+    def __init__(self, config: CorridorConfig, robot: RobotConfig) -> None:
         half_width = config.corridor_width / 2
         if half_width <= max(config.human_radius, robot.radius) + 0.1:
             raise ValueError(f"scenario.corridor_width={config.corridor_width} m is too narrow for the agents")
@@ -47,3 +63,6 @@ class Corridor:
     def new_goal(self, rng: np.random.Generator, position: np.ndarray) -> np.ndarray:
         end = self.config.corridor_length / 2 - END_MARGIN
         return np.array([-np.sign(position[0]) * end or end, self._lane(rng, self.config.human_radius)])
+
+
+SCENARIOS.register(CorridorConfig)(Corridor)

@@ -2,12 +2,24 @@
 
 from __future__ import annotations
 
-import numpy as np
+from typing import Literal
 
-from crowdnav.sim.config import RobotConfig, ScenarioConfig
+import numpy as np
+from pydantic import Field, PositiveFloat
+
 from crowdnav.sim.pcg64 import read_state, write_state
-from crowdnav.sim.scenarios.base import (MAX_ATTEMPTS, SINGLE_TRIES, Placement, episode, human_attributes,
-                                         rejection_sample, sample_episode)
+from crowdnav.sim.robot import RobotConfig
+from crowdnav.sim.scenarios.base import (
+    MAX_ATTEMPTS,
+    SCENARIOS,
+    SINGLE_TRIES,
+    CrowdConfig,
+    Placement,
+    episode,
+    human_attributes,
+    rejection_sample,
+    sample_episode,
+)
 from crowdnav.sim.scenarios.circle_crossing import place_circle_crosser
 from crowdnav.sim.scenarios.group_crossing_kernel import sample_group_crossings
 from crowdnav.sim.state import EpisodeStart, EpisodeStarts
@@ -23,12 +35,18 @@ def group_sizes(rng: np.random.Generator, num_groups: int, num_humans: int) -> l
     return sizes
 
 
+class GroupCrossingConfig(CrowdConfig):
+    type: Literal["group_crossing"] = "group_crossing"
+    circle_radius: PositiveFloat = 4.0
+    num_groups: int = Field(2, ge=0)  # groups of 2-4 among num_humans
+
+
 class GroupCrossing:
     """Each group's centre starts near the circle and heads for the antipode, members side by side."""
 
     max_walls = 0
 
-    def __init__(self, config: ScenarioConfig, robot: RobotConfig) -> None:
+    def __init__(self, config: GroupCrossingConfig, robot: RobotConfig) -> None:
         if config.num_humans < 2 * config.num_groups:
             raise ValueError(
                 f"scenario.num_humans={config.num_humans} is too few for scenario.num_groups="
@@ -95,3 +113,6 @@ class GroupCrossing:
 
     def new_goal(self, rng: np.random.Generator, position: np.ndarray) -> np.ndarray:
         return -position.copy()
+
+
+SCENARIOS.register(GroupCrossingConfig)(GroupCrossing)

@@ -2,10 +2,20 @@
 
 from __future__ import annotations
 
-import numpy as np
+from typing import Literal
 
-from crowdnav.sim.config import RobotConfig, ScenarioConfig
-from crowdnav.sim.scenarios.base import Placement, episode, human_attributes, rejection_sample
+import numpy as np
+from pydantic import PositiveFloat
+
+from crowdnav.sim.robot import RobotConfig
+from crowdnav.sim.scenarios.base import (
+    SCENARIOS,
+    CrowdConfig,
+    Placement,
+    episode,
+    human_attributes,
+    rejection_sample,
+)
 from crowdnav.sim.scenarios.circle_crossing import place_circle_crosser
 from crowdnav.sim.scenarios.square_crossing import place_square_crosser
 from crowdnav.sim.state import EpisodeStart
@@ -20,6 +30,12 @@ STATIC_AREA = (4.0, 8.0)  # width, height in metres
 CROWDNAV_HUMANS = 5  # the crowd size CrowdNav's distributions are written for
 
 
+class MixedConfig(CrowdConfig):
+    type: Literal["mixed"] = "mixed"
+    circle_radius: PositiveFloat = 4.0
+    square_width: PositiveFloat = 10.0
+
+
 class Mixed:
     """With probability 0.2, up to `num_humans` stand in a 4 x 8 m area; else up to `num_humans`
     walk (2 circle crossers, the rest square crossers).
@@ -30,7 +46,7 @@ class Mixed:
 
     max_walls = 0
 
-    def __init__(self, config: ScenarioConfig, robot: RobotConfig) -> None:
+    def __init__(self, config: MixedConfig, robot: RobotConfig) -> None:
         self.config, self.robot = config, robot
         self.max_humans = config.num_humans
 
@@ -60,3 +76,6 @@ class Mixed:
 
     def new_goal(self, rng: np.random.Generator, position: np.ndarray) -> np.ndarray:
         return position.copy()
+
+
+SCENARIOS.register(MixedConfig)(Mixed)

@@ -2,10 +2,20 @@
 
 from __future__ import annotations
 
+from typing import Literal
+
 import numpy as np
+from pydantic import PositiveFloat
 
 from crowdnav.sim.pcg64 import read_state
-from crowdnav.sim.scenarios.base import MAX_ATTEMPTS, RESTART_BUDGET, Placement, rejection_sample
+from crowdnav.sim.scenarios.base import (
+    MAX_ATTEMPTS,
+    RESTART_BUDGET,
+    SCENARIOS,
+    CrowdConfig,
+    Placement,
+    rejection_sample,
+)
 from crowdnav.sim.scenarios.circle_crossing import CircleCrossing
 from crowdnav.sim.scenarios.square_crossing_kernel import sample_square_crossings
 from crowdnav.sim.state import EpisodeStarts
@@ -20,6 +30,12 @@ def place_square_crosser(rng: np.random.Generator, placement: Placement, radius:
     position = rejection_sample(lambda: draw(sign), lambda p: placement.start_is_free(p, radius), "a square crosser")
     goal = rejection_sample(lambda: draw(-sign), lambda g: placement.goal_is_free(g, radius), "a square crosser's goal")
     placement.add(position, goal, radius)
+
+
+class SquareCrossingConfig(CrowdConfig):
+    type: Literal["square_crossing"] = "square_crossing"
+    circle_radius: PositiveFloat = 4.0  # the robot goes from (0, -R) to (0, R)
+    square_width: PositiveFloat = 10.0
 
 
 class SquareCrossing(CircleCrossing):
@@ -43,3 +59,6 @@ class SquareCrossing(CircleCrossing):
         width = self.config.square_width
         sign = -np.sign(position[0]) or 1.0
         return np.array([rng.random() * width * 0.5 * sign, (rng.random() - 0.5) * width])
+
+
+SCENARIOS.register(SquareCrossingConfig)(SquareCrossing)

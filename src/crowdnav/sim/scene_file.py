@@ -6,11 +6,22 @@ from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, SerializeAsAny, field_validator, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    PositiveFloat,
+    SerializeAsAny,
+    field_validator,
+    model_validator,
+)
 
-from crowdnav.sim.config import (HumanModelConfig, ORCAConfig, RobotConfig, ScenarioConfig, SimConfig,
-                                 check_time_step_fits)
+from crowdnav.sim.config import SimConfig, check_time_step_fits
 from crowdnav.sim.config_file import read_config_file
+from crowdnav.sim.humans import HUMAN_MODELS, ORCAConfig
+from crowdnav.sim.registry import ComponentConfig
+from crowdnav.sim.robot import RobotConfig
+from crowdnav.sim.scenarios import CircleCrossingConfig
 from crowdnav.sim.state import EpisodeStart
 
 Vec2 = tuple[float, float]
@@ -43,16 +54,14 @@ class ScenarioFile(_Strict):
 
     time_step: PositiveFloat = 0.25
     time_limit: PositiveFloat | None = None
-    human_model: SerializeAsAny[HumanModelConfig] = ORCAConfig()
+    human_model: SerializeAsAny[ComponentConfig] = ORCAConfig()
     humans: list[HumanSpec] = []
     robot: RobotSpec | None = None
     obstacles: list[tuple[float, float, float, float]] = []
 
     @field_validator("human_model", mode="before")
     @classmethod
-    def _human_model(cls, value: Any) -> HumanModelConfig:
-        from crowdnav.sim.humans import HUMAN_MODELS  # late: human models import the config module
-
+    def _human_model(cls, value: Any) -> ComponentConfig:
         return HUMAN_MODELS.parse(value)
 
     @model_validator(mode="after")
@@ -65,7 +74,7 @@ class ScenarioFile(_Strict):
         robot = self.robot or RobotSpec(position=(0.0, 0.0), goal=(0.0, 0.0))
         return SimConfig(
             time_step=self.time_step, time_limit=self.time_limit, human_model=self.human_model,
-            scenario=ScenarioConfig(num_humans=len(self.humans)),
+            scenario=CircleCrossingConfig(num_humans=len(self.humans)),  # (replaced by FixedScenario)
             robot=RobotConfig(radius=robot.radius, v_pref=robot.v_pref, visible=robot.visible),
         )
 
