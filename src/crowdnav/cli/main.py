@@ -241,8 +241,9 @@ def cmd_components(args: argparse.Namespace) -> int:
             model = registry.config_model(name)
             fields = " ".join(f"{field}={info.default!r}" for field, info in model.model_fields.items() if field != "type")
             doc = (model.__doc__ or "").strip().splitlines()
-            summary = doc[0] if doc and not doc[0].startswith(("Usage docs", "!!!")) else ""
-            print(f"  {name:<18}{fields}" + (f"  # {summary}" if summary else ""))
+            print(f"  {name}" + (f": {doc[0]}" if doc else ""))
+            if fields:
+                print(f"      {fields}")
         print()
     plugins = loaded_plugins()
     print("plugins: " + (", ".join(plugins) if plugins else "none"))

@@ -1,10 +1,7 @@
-"""Writing results: atomic files, resolved config, package version and git revision."""
+"""Writing results: output directories, resolved config, package version and git revision."""
 
 from __future__ import annotations
 
-import csv
-import io
-import json
 import os
 import subprocess
 import tempfile
@@ -14,31 +11,8 @@ from typing import Any
 import yaml
 
 import crowdnav
+from crowdnav.atomic_files import write_json_atomic, write_text_atomic
 from crowdnav.sim.config import SimConfig
-
-
-def write_text_atomic(path: str | Path, text: str) -> Path:
-    """Write to a temporary file beside `path`, then rename over it."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    with os.fdopen(fd, "w") as f:
-        f.write(text)
-    os.replace(tmp, path)
-    return path
-
-
-def write_json_atomic(path: str | Path, data: Any) -> Path:
-    return write_text_atomic(path, json.dumps(data, indent=2) + "\n")
-
-
-def write_csv_atomic(path: str | Path, rows: list[dict[str, Any]]) -> Path:
-    buffer = io.StringIO()
-    if rows:
-        writer = csv.DictWriter(buffer, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
-    return write_text_atomic(path, buffer.getvalue())
 
 
 def check_output_dir(path: str | Path, marker: str, overwrite: bool = False) -> Path:

@@ -5,8 +5,9 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, NamedTuple, Sequence
 
+from crowdnav.atomic_files import write_csv_atomic, write_json_atomic
 from crowdnav.envs.rollout import Actor, run_episodes
-from crowdnav.evaluation.artifacts import write_csv_atomic, write_json_atomic, write_run_metadata
+from crowdnav.evaluation.artifacts import write_run_metadata
 from crowdnav.evaluation.summary import Estimate, summarize, summary_json
 from crowdnav.presets import ConfigError
 from crowdnav.sim.config import SimConfig

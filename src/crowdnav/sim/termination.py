@@ -24,6 +24,8 @@ TERMINATIONS: Registry[Termination] = Registry("termination", default="crowdnav"
 
 
 class CrowdNavTerminationConfig(ComponentConfig):
+    """CrowdNav's rules: collision, then success, then the time limit."""
+
     type: Literal["crowdnav"] = "crowdnav"
 
 

@@ -8,7 +8,7 @@ import shutil
 from pathlib import Path
 from typing import Any
 
-from crowdnav.evaluation.artifacts import write_json_atomic
+from crowdnav.atomic_files import write_json_atomic
 from crowdnav.evaluation.evaluate import evaluate, split_seeds, write_evaluation
 from crowdnav.policies import make_policy
 from crowdnav.presets import load_preset

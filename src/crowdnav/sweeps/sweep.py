@@ -17,7 +17,7 @@ import numpy as np
 import yaml
 from tqdm.auto import tqdm
 
-from crowdnav.evaluation.artifacts import write_csv_atomic, write_text_atomic
+from crowdnav.atomic_files import write_csv_atomic, write_text_atomic
 from crowdnav.sweeps.cell import check_cell, finished_row
 from crowdnav.sweeps.executors import run_processes, run_ray, run_serial
 from crowdnav.sweeps.spec import SweepSpec, SweepSpecError, cell_id

@@ -26,9 +26,9 @@ from stable_baselines3.common.callbacks import BaseCallback
 from tqdm.auto import tqdm
 
 import crowdnav
+from crowdnav.atomic_files import write_text_atomic
 from crowdnav.envs.rollout import run_episodes
 from crowdnav.envs.sb3 import SB3VecEnv
-from crowdnav.evaluation.artifacts import write_text_atomic
 from crowdnav.policies.model_files import MODEL_FILE, save_atomic
 from crowdnav.policies.networks.attention_extractor import AttentionExtractor
 from crowdnav.policies.ppo_policy import PPO_POLICIES, PPORobot

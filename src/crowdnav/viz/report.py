@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from crowdnav.evaluation.artifacts import write_text_atomic
+from crowdnav.atomic_files import write_text_atomic
 from crowdnav.evaluation.runs import EvaluationRun, load_evaluation, load_training_curve
 from crowdnav.viz.bars import grouped_bar_chart
 from crowdnav.viz.histograms import histograms

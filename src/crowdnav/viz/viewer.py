@@ -16,7 +16,7 @@ from typing import Any, Iterable
 
 import numpy as np
 
-from crowdnav.evaluation.artifacts import write_text_atomic
+from crowdnav.atomic_files import write_text_atomic
 from crowdnav.evaluation.runs import EvaluationRun
 from crowdnav.sim.record import EpisodeRecord
 

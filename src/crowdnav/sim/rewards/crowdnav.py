@@ -15,6 +15,8 @@ from crowdnav.sim.step_context import StepContext
 
 
 class CrowdNavRewardConfig(ComponentConfig):
+    """CrowdNav's reward: +success at the goal, a collision penalty, a discomfort penalty near humans."""
+
     type: Literal["crowdnav"] = "crowdnav"
     success: float = 1.0
     collision: float = -0.25

@@ -31,11 +31,15 @@ class ShapedRewardConfig(ComponentConfig):
 
 
 class ProgressRewardConfig(ShapedRewardConfig):
+    """GroupNav's shaped reward: progress, goal, collision and group penalties, a discomfort term."""
+
     type: Literal["progress"] = "progress"
     c_disc: float = Field(1.0, ge=0.0)  # per metre inside the discomfort distance, per human
 
 
 class SmoothAvoidRewardConfig(ShapedRewardConfig):
+    """The shaped reward with GroupNav's eq. 8 avoidance term instead of the discomfort term."""
+
     type: Literal["smooth_avoid"] = "smooth_avoid"
     c_avoid: float = Field(0.05, ge=0.0)  # per metre of (d_disc - gap), per human
 

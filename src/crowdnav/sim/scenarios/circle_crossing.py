@@ -47,6 +47,8 @@ def place_circle_crosser(rng: np.random.Generator, placement: Placement, radius:
 
 
 class CircleCrossingConfig(CrowdConfig):
+    """CrowdNav's circle crossing: humans cross a circle to the antipodes; the robot from (0, -R) to (0, R)."""
+
     type: Literal["circle_crossing"] = "circle_crossing"
     circle_radius: PositiveFloat = 4.0
 

@@ -22,6 +22,8 @@ END_MARGIN = 1.0  # metres between a corridor end and the starts/goals near it
 
 
 class CorridorConfig(CrowdConfig):
+    """A corridor between two walls; humans walk along it both ways."""
+
     type: Literal["corridor"] = "corridor"
     corridor_length: PositiveFloat = 14.0
     corridor_width: PositiveFloat = 4.0

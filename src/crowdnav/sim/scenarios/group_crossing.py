@@ -36,6 +36,8 @@ def group_sizes(rng: np.random.Generator, num_groups: int, num_humans: int) -> l
 
 
 class GroupCrossingConfig(CrowdConfig):
+    """Walking groups of 2-4 abreast and lone walkers crossing a circle."""
+
     type: Literal["group_crossing"] = "group_crossing"
     circle_radius: PositiveFloat = 4.0
     num_groups: int = Field(2, ge=0)  # groups of 2-4 among num_humans

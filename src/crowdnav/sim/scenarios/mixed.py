@@ -31,6 +31,8 @@ CROWDNAV_HUMANS = 5  # the crowd size CrowdNav's distributions are written for
 
 
 class MixedConfig(CrowdConfig):
+    """CrowdNav's mixed training scenario: sometimes standing humans, mostly circle and square crossers."""
+
     type: Literal["mixed"] = "mixed"
     circle_radius: PositiveFloat = 4.0
     square_width: PositiveFloat = 10.0

@@ -33,6 +33,8 @@ def place_square_crosser(rng: np.random.Generator, placement: Placement, radius:
 
 
 class SquareCrossingConfig(CrowdConfig):
+    """CrowdNav's square crossing: humans cross a square of side square_width; the robot as in circle crossing."""
+
     type: Literal["square_crossing"] = "square_crossing"
     circle_radius: PositiveFloat = 4.0  # the robot goes from (0, -R) to (0, R)
     square_width: PositiveFloat = 10.0
