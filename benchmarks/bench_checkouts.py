@@ -1,6 +1,8 @@
-"""A speed change measured in one run: the steady-state steps of `bench_steady_state.py` and one
-ORCA robot decision timed for two checkouts of crowdnav (e.g. `git clone . /tmp/base && git -C
-/tmp/base checkout OLD`), alternating round by round, each round a fresh process importing that
+"""A speed change measured in one run: the steady-state steps of `bench_steady_state.py` (a
+single `CrowdNavEnv`, and 1024-env VectorEnvs at 5 and at 50 humans), one ORCA robot decision,
+and a single env's step as a multiple of one bare RVO2 step of six agents (`pyrvo`, timed in the
+same process) for two checkouts of crowdnav (e.g. `git clone . /tmp/base && git -C /tmp/base
+checkout OLD`), alternating round by round, each round a fresh process importing that
 checkout's `src/`.
 
     python benchmarks/bench_checkouts.py /tmp/base . [--rounds 6] [--chunks 10]
@@ -23,7 +25,7 @@ from common import machine
 
 HERE = Path(__file__).resolve().parent
 ROUND = """
-import json, statistics, sys, time
+import json, math, statistics, sys, time
 sys.path.insert(0, {here!r})
 from bench_steady_state import single_env, vector_env
 from gymnasium.vector import AutoresetMode
@@ -44,8 +46,27 @@ def orca_decisions(chunks, calls=2000):  # one ORCA robot decision on test case 
         times.append((time.perf_counter() - start) / calls * 1e6)
     return times
 
+def rvo2_steps(chunks, calls=20000):  # one RVO2 step of six agents crossing a circle, µs per step
+    import pyrvo
+    sim = pyrvo.RVOSimulator(0.25, 10.0, 10, 5.0, 5.0, 0.3, 1.0)
+    for k in range(6):
+        angle = 2 * 3.141592653589793 * k / 6
+        sim.add_agent((4 * math.cos(angle), 4 * math.sin(angle)))
+        sim.set_agent_pref_velocity(k, (-math.cos(angle), -math.sin(angle)))
+    times = []
+    for _ in range(chunks):
+        start = time.perf_counter()
+        for _ in range(calls):
+            sim.do_step()
+        times.append((time.perf_counter() - start) / calls * 1e6)
+    return times
+
 chunks = {chunks}
-print(json.dumps({{"Env, 5 humans (µs per env-step)": statistics.median(single_env("5", 500, chunks)),
+env_step = statistics.median(single_env("5", 500, chunks))
+print(json.dumps({{"Env, 5 humans (µs per env-step)": env_step,
+                  "Env step / one bare RVO2 step of 6 agents": env_step / statistics.median(rvo2_steps(chunks)),
+                  "VectorEnv 1024, 5 humans (µs per env-step)":
+                      statistics.median(vector_env("5", 1024, True, 100, chunks, default_threads())),
                   "VectorEnv 1024, 50 humans (µs per env-step)":
                       statistics.median(vector_env("50", 1024, True, 100, chunks, default_threads())),
                   "ORCA robot decision, 5 humans (µs)": statistics.median(orca_decisions(chunks))}}))

@@ -18,6 +18,7 @@ import numpy as np
 from gymnasium import spaces
 
 from crowdnav.sim.groups import reduce_groups
+from crowdnav.sim.jit import kernel
 from crowdnav.sim.record import EpisodeRecord
 from crowdnav.sim.registry import Registry, plain_config
 from crowdnav.sim.state import WorldState
@@ -64,15 +65,34 @@ def layout(robot_position: np.ndarray, robot_velocity: np.ndarray, robot_radius:
            robot_v_pref: np.ndarray, robot_heading: np.ndarray, human_position: np.ndarray, human_velocity: np.ndarray,
            human_radius: np.ndarray, human_group: np.ndarray, human_mask: np.ndarray) -> dict[str, np.ndarray]:
     """The default fields from batched arrays: robot (B, ...), humans (B, N, ...); padding zeroed."""
-    robot = np.concatenate([robot_position, robot_velocity, robot_radius[:, None], robot_goal,
-                            robot_v_pref[:, None], robot_heading[:, None]], axis=1)
-    humans = np.concatenate([human_position, human_velocity, human_radius[..., None]], axis=2)
-    group = human_group.astype(np.int64)  # a copy
-    if np.count_nonzero(human_mask) < human_mask.size:  # most crowds have no padding: skip the masking passes
-        padding = ~human_mask
-        humans[padding] = 0.0
-        group[padding] = -1
-    return {"robot": robot, "humans": humans, "human_mask": human_mask.astype(np.int8), "human_group": group}
+    b, n = human_radius.shape
+    robot, humans = np.empty((b, len(ROBOT_FIELDS))), np.empty((b, n, len(HUMAN_FIELDS)))
+    mask, group = np.empty((b, n), dtype=np.int8), np.empty((b, n), dtype=np.int64)
+    fill_layout(robot_position, robot_velocity, robot_radius, robot_goal, robot_v_pref, robot_heading, human_position,
+                human_velocity, human_radius, human_group, human_mask, robot, humans, mask, group)
+    return {"robot": robot, "humans": humans, "human_mask": mask, "human_group": group}
+
+
+@kernel
+def fill_layout(robot_position, robot_velocity, robot_radius, robot_goal, robot_v_pref, robot_heading,
+                human_position, human_velocity, human_radius, human_group, human_mask, robot, humans, mask, group):
+    """`layout`'s fields, written row by row (one call instead of a dozen NumPy ones, which bound
+    a small batch's observation): the columns of ROBOT_FIELDS and HUMAN_FIELDS."""
+    for b in range(robot.shape[0]):
+        robot[b, 0], robot[b, 1] = robot_position[b, 0], robot_position[b, 1]
+        robot[b, 2], robot[b, 3] = robot_velocity[b, 0], robot_velocity[b, 1]
+        robot[b, 4] = robot_radius[b]
+        robot[b, 5], robot[b, 6] = robot_goal[b, 0], robot_goal[b, 1]
+        robot[b, 7], robot[b, 8] = robot_v_pref[b], robot_heading[b]
+        for i in range(humans.shape[1]):
+            active = human_mask[b, i]
+            mask[b, i] = 1 if active else 0
+            group[b, i] = human_group[b, i] if active else -1
+            humans[b, i, 0] = human_position[b, i, 0] if active else 0.0
+            humans[b, i, 1] = human_position[b, i, 1] if active else 0.0
+            humans[b, i, 2] = human_velocity[b, i, 0] if active else 0.0
+            humans[b, i, 3] = human_velocity[b, i, 1] if active else 0.0
+            humans[b, i, 4] = human_radius[b, i] if active else 0.0
 
 
 def wall_fields(walls: np.ndarray, wall_active: np.ndarray) -> dict[str, np.ndarray]:

@@ -6,6 +6,7 @@ from typing import Protocol
 
 import numpy as np
 
+from crowdnav.sim.jit import kernel
 from crowdnav.sim.registry import Registry, plain_config
 
 
@@ -20,12 +21,21 @@ class Holonomic:
     """Action (vx, vy) in m/s, speed capped at v_pref; heading follows the motion."""
 
     def apply(self, action: np.ndarray, heading: np.ndarray, v_pref: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        speed = np.hypot(action[:, 0], action[:, 1])
-        scale = np.where(speed > v_pref, v_pref / np.maximum(speed, 1e-12), 1.0)
-        velocity = action * scale[:, None]
-        moving = speed > 1e-9
-        new_heading = np.where(moving, np.arctan2(action[:, 1], action[:, 0]), heading)
+        velocity, new_heading = np.empty(action.shape), np.empty(heading.shape)
+        # (NumPy's arctan2: numba's differs from it by 1 ulp on some inputs, and headings are observed)
+        holonomic_motion(action, heading, v_pref, np.arctan2(action[:, 1], action[:, 0]), velocity, new_heading)
         return velocity, new_heading
+
+
+@kernel
+def holonomic_motion(action, heading, v_pref, motion_heading, velocity, new_heading):
+    """Holonomic's rule, row by row: the action's speed capped at v_pref into `velocity` (E, 2);
+    a moving robot turns to `motion_heading` (E,), the action's direction."""
+    for e in range(action.shape[0]):
+        speed = np.hypot(action[e, 0], action[e, 1])
+        scale = v_pref[e] / max(speed, 1e-12) if speed > v_pref[e] else 1.0
+        velocity[e, 0], velocity[e, 1] = action[e, 0] * scale, action[e, 1] * scale
+        new_heading[e] = motion_heading[e] if speed > 1e-9 else heading[e]
 
 
 class Unicycle:

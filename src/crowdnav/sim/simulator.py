@@ -22,6 +22,7 @@ import numpy as np
 from crowdnav.sim.config import SimConfig
 from crowdnav.sim.env_threads import resolve_threads
 from crowdnav.sim.humans import HUMAN_MODELS, HumanModel
+from crowdnav.sim.jit import kernel
 from crowdnav.sim.kinematics import KINEMATICS, Kinematics
 from crowdnav.sim.outcome import episode_end
 from crowdnav.sim.rewards import REWARDS, RewardFn
@@ -173,30 +174,11 @@ class CrowdSimulator:
         reward, terms = self.reward_fn(ctx, outcome)
         if not everyone:
             reward = reward * running
-        self._move(running, everyone, human_velocity, robot_velocity, robot_heading)
+        move_agents(s.human_position, s.human_velocity, s.robot_position, s.robot_velocity, s.robot_heading, s.time,
+                    human_velocity, robot_velocity, robot_heading, running, self.time_step)
         self._stale |= running  # (the planned velocities of the envs that did not run stay valid)
         self.regoal(running)
         return StepResult(reward, outcome, *episode_end(outcome), ctx.min_gap, terms)
-
-    def _move(self, running: np.ndarray, everyone: bool, human_velocity: np.ndarray, robot_velocity: np.ndarray,
-              robot_heading: np.ndarray) -> None:
-        """Every agent of the running envs moves, also on the step that ends the episode."""
-        s, dt = self.state, self.time_step
-        if everyone:
-            s.human_velocity[:] = human_velocity
-            s.robot_velocity[:] = robot_velocity
-            s.robot_heading[:] = robot_heading
-            s.human_position += human_velocity * dt
-            s.robot_position += robot_velocity * dt
-            s.time += dt
-        else:
-            s.human_velocity[running] = human_velocity[running]
-            s.robot_velocity[running] = robot_velocity[running]
-            s.robot_heading[running] = robot_heading[running]
-            step_time = dt * running
-            s.human_position += human_velocity * step_time[:, None, None]
-            s.robot_position += robot_velocity * step_time[:, None]
-            s.time += step_time
 
     def _context(self, robot_velocity: np.ndarray) -> StepContext:
         """The step's geometry from the current state, the robot at `robot_velocity` (E, 2)."""
@@ -215,3 +197,22 @@ class CrowdSimulator:
             np.hypot(*np.moveaxis(s.human_position - s.human_goal, -1, 0)) < s.human_radius)
         for env, human in zip(*np.nonzero(arrived)):
             s.human_goal[env, human] = self.scenario.new_goal(self.rngs[env], s.human_position[env, human])
+
+
+@kernel
+def move_agents(human_position, human_velocity, robot_position, robot_velocity, robot_heading, time,
+                new_human_velocity, new_robot_velocity, new_heading, running, time_step):
+    """Every agent of the `running` envs (E,) takes its new velocity and moves along it for one
+    step, in place; the clocks advance."""
+    for e in range(running.shape[0]):
+        if not running[e]:
+            continue
+        for i in range(human_position.shape[1]):
+            for k in range(2):
+                human_velocity[e, i, k] = new_human_velocity[e, i, k]
+                human_position[e, i, k] += new_human_velocity[e, i, k] * time_step
+        for k in range(2):
+            robot_velocity[e, k] = new_robot_velocity[e, k]
+            robot_position[e, k] += new_robot_velocity[e, k] * time_step
+        robot_heading[e] = new_heading[e]
+        time[e] += time_step

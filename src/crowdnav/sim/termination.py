@@ -6,6 +6,7 @@ from typing import Literal, Protocol
 
 import numpy as np
 
+from crowdnav.sim.jit import kernel
 from crowdnav.sim.outcome import COLLISION, RUNNING, SUCCESS, TIMEOUT, register_outcome
 from crowdnav.sim.registry import ComponentConfig, Registry
 from crowdnav.sim.step_context import StepContext
@@ -29,25 +30,31 @@ class CrowdNavTerminationConfig(ComponentConfig):
     type: Literal["crowdnav"] = "crowdnav"
 
 
-def out_of_time(ctx: StepContext) -> np.ndarray:
-    """(B,) the step reaches the time limit (exactly: an episode lasts at most time_limit)."""
-    if ctx.time_limit is None:
-        return np.zeros(ctx.elapsed.shape, dtype=bool)
-    return ctx.elapsed >= ctx.time_limit - TIME_EPS
-
-
-def reached_goal(ctx: StepContext) -> np.ndarray:
-    """(B,) the robot ends the step within one robot radius of its goal."""
-    return ctx.next_goal_distance < ctx.robot_radius
-
-
 class CrowdNavTermination:
-    """Collision (a gap below zero along the step) first, then success, then the time limit."""
+    """Collision (a gap below zero along the step) first, then success (the robot ends the step
+    within one robot radius of its goal), then the time limit (exactly: an episode lasts at most
+    time_limit)."""
 
     def __call__(self, ctx: StepContext) -> np.ndarray:
-        outcome = np.where(ctx.min_gap < 0, COLLISION,
-                           np.where(reached_goal(ctx), SUCCESS, np.where(out_of_time(ctx), TIMEOUT, RUNNING)))
-        return outcome.astype(np.int8)
+        outcome = np.empty(ctx.min_gap.shape, dtype=np.int8)
+        timeout_at = np.inf if ctx.time_limit is None else ctx.time_limit - TIME_EPS
+        crowdnav_outcomes(ctx.min_gap, ctx.next_goal_distance, ctx.robot_radius, ctx.elapsed, timeout_at, outcome)
+        return outcome
+
+
+@kernel
+def crowdnav_outcomes(min_gap, next_goal_distance, robot_radius, elapsed, timeout_at, outcome):
+    """CrowdNavTermination's rule, row by row into `outcome` (B,) int8 (one pass instead of a
+    dozen NumPy calls, which bound a small batch's step)."""
+    for b in range(outcome.shape[0]):
+        if min_gap[b] < 0:
+            outcome[b] = COLLISION
+        elif next_goal_distance[b] < robot_radius[b]:
+            outcome[b] = SUCCESS
+        elif elapsed[b] >= timeout_at:
+            outcome[b] = TIMEOUT
+        else:
+            outcome[b] = RUNNING
 
 
 @TERMINATIONS.register(CrowdNavTerminationConfig)

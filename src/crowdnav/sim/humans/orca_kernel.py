@@ -16,7 +16,7 @@ import math
 import numpy as np
 from numba import njit
 
-from crowdnav.sim.env_threads import run_over_envs
+from crowdnav.sim.env_threads import env_chunks, run_over_envs
 from crowdnav.sim.jit import kernel
 from crowdnav.sim.obstacles import ObstacleArrays
 
@@ -519,7 +519,7 @@ def solve(agents: tuple[np.ndarray, ...], obstacles: ObstacleArrays, neighbor_di
     params = (float(neighbor_dist), int(max_neighbors), float(time_horizon), float(time_horizon_obst),
               float(time_step))
 
-    if threads <= 1:  # the whole batch in one call: slicing eight arrays costs as much as one robot's ORCA
+    if len(env_chunks(num_envs, num_agents, threads)) == 1:  # (slicing eight arrays costs as much as a small step)
         orca_kernel(*agents, *params, *walls, out, *search)
         return out
 

@@ -8,6 +8,7 @@ from typing import Literal
 import numpy as np
 from pydantic import Field
 
+from crowdnav.sim.jit import kernel
 from crowdnav.sim.outcome import COLLISION, SUCCESS
 from crowdnav.sim.registry import ComponentConfig
 from crowdnav.sim.rewards.base import REWARDS
@@ -38,13 +39,25 @@ class CrowdNavReward:
     discomfort_factor: float = 0.5
 
     def __call__(self, ctx: StepContext, outcome: np.ndarray) -> tuple[np.ndarray, dict[str, np.ndarray]]:
-        success = (outcome == SUCCESS) * self.success
-        collision = (outcome == COLLISION) * self.collision
-        close = (outcome != SUCCESS) & (outcome != COLLISION) & (ctx.min_gap < self.discomfort_dist)
-        # np.where, not a product: with no humans the gap is +inf and inf * 0 would be NaN.
-        discomfort = np.where(close, (ctx.min_gap - self.discomfort_dist) * (self.discomfort_factor * ctx.time_step), 0.0)
-        terms = {"success": success, "collision": collision, "discomfort": discomfort}
-        return success + collision + discomfort, terms
+        terms = np.empty((4,) + outcome.shape)  # reward, success, collision, discomfort
+        crowdnav_rewards(outcome, ctx.min_gap, self.success, self.collision, self.discomfort_dist,
+                         self.discomfort_factor * ctx.time_step, terms)
+        return terms[0], {"success": terms[1], "collision": terms[2], "discomfort": terms[3]}
+
+
+@kernel
+def crowdnav_rewards(outcome, min_gap, success_reward, collision_reward, discomfort_dist, discomfort_scale, terms):
+    """CrowdNavReward's rule, row by row: terms (4, B) the reward and its success, collision and
+    discomfort terms. The discomfort term only where the gap is under discomfort_dist (with no
+    humans the gap is +inf, and inf * 0 would be NaN)."""
+    for b in range(outcome.shape[0]):
+        code = outcome[b]
+        success = (1.0 if code == SUCCESS else 0.0) * success_reward
+        collision = (1.0 if code == COLLISION else 0.0) * collision_reward
+        close = code != SUCCESS and code != COLLISION and min_gap[b] < discomfort_dist
+        discomfort = (min_gap[b] - discomfort_dist) * discomfort_scale if close else 0.0
+        terms[0, b] = success + collision + discomfort
+        terms[1, b], terms[2, b], terms[3, b] = success, collision, discomfort
 
 
 @REWARDS.register(CrowdNavRewardConfig)
