@@ -25,8 +25,15 @@ import numpy as np
 
 from common import machine
 from crowdnav.presets import load_preset
-from crowdnav.sim.humans.orca import write_agents
-from crowdnav.sim.humans.orca_kernel import BOUNDED_MIN_AGENTS, GRID_MIN_AGENTS, AgentArrays, orca_velocities
+from crowdnav.sim.humans.orca import fill_agents
+from crowdnav.sim.humans.orca_kernel import (
+    BOUNDED_MIN_AGENTS,
+    GRID_MIN_AGENTS,
+    AgentArrays,
+    ORCAAgents,
+    ORCASettings,
+    orca_velocities,
+)
 from crowdnav.sim.simulator import CrowdSimulator
 
 ENVS = 64
@@ -51,8 +58,10 @@ def crowd_phases(humans: int, square: bool) -> list[tuple[np.ndarray, ...]]:
         while step < round(phase * 4 * radius):
             sim.step(np.zeros((ENVS, 2)))
             step += 1
-        agents = tuple(a.copy() for a in AgentArrays().get(ENVS, humans + 1))
-        write_agents(s, running, 0.01, agents)
+        agents = ORCAAgents(*(a.copy() for a in AgentArrays().get(ENVS, humans + 1)))
+        fill_agents(s.human_position, s.human_velocity, s.human_radius, s.human_v_pref, s.human_active, s.human_goal,
+                    s.robot_position, s.robot_velocity, s.robot_radius, s.robot_v_pref, s.robot_visible, running, 0.01,
+                    *agents)
         phases.append(agents)
     return phases
 
@@ -65,8 +74,7 @@ def step_time(phases: list[tuple[np.ndarray, ...]], search: tuple[int, int], cal
     start = time.perf_counter()
     for _ in range(calls):
         for agents in phases:
-            orca_velocities(*agents, 10.0, 10, 5.0, 5.0, 0.25, o.point, o.direction, o.next_index, o.prev_index,
-                            o.convex, o.count, out, *search)
+            orca_velocities(agents, ORCASettings(10.0, 10, 5.0, 5.0, 0.25), o, out, *search)
     return (time.perf_counter() - start) / calls / ENVS / len(phases) * 1e6
 
 

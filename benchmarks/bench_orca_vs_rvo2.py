@@ -25,7 +25,7 @@ from common import best_time, machine, print_table
 from crowdnav.envs import CrowdNavVectorEnv
 from crowdnav.policies.orca_robot import ORCARobot
 from crowdnav.sim.humans.base import preferred_velocity
-from crowdnav.sim.humans.orca_kernel import GRID_MIN_AGENTS, orca_velocities
+from crowdnav.sim.humans.orca_kernel import GRID_MIN_AGENTS, ORCAAgents, ORCASettings, orca_velocities
 from crowdnav.sim.obstacles import no_obstacles
 
 STEPS = 20
@@ -113,9 +113,8 @@ def main() -> None:
         def rollout_ours():
             pos, vel = s.human_position.copy(), s.human_velocity.copy()
             for _ in range(STEPS):
-                orca_velocities(pos, vel, radius, speed, pref, everyone, everyone, 10.0, 10, 5.0, 5.0, 0.25,
-                                o.point, o.direction, o.next_index, o.prev_index, o.convex, o.count, out,
-                                GRID_MIN_AGENTS)
+                orca_velocities(ORCAAgents(pos, vel, radius, speed, pref, everyone, everyone),
+                                ORCASettings(10.0, 10, 5.0, 5.0, 0.25), o, out, GRID_MIN_AGENTS)
                 vel[:] = out
                 pos += vel * 0.25
 

@@ -5,7 +5,13 @@ from __future__ import annotations
 import numpy as np
 
 from crowdnav.sim.humans.base import preferred_velocity
-from crowdnav.sim.humans.orca_kernel import BOUNDED_MIN_AGENTS, GRID_MIN_AGENTS, orca_velocities
+from crowdnav.sim.humans.orca_kernel import (
+    BOUNDED_MIN_AGENTS,
+    GRID_MIN_AGENTS,
+    ORCAAgents,
+    ORCASettings,
+    orca_velocities,
+)
 from crowdnav.sim.obstacles import build_obstacles
 
 PARAMS = dict(neighbor_dist=10.0, max_neighbors=10, time_horizon=5.0, time_horizon_obst=5.0)
@@ -106,7 +112,6 @@ def run_rvo2(scene: dict, steps: int, time_step: float) -> np.ndarray:
 def one_step_errors(scene: dict, steps: int, time_step: float,
                     grid_min_agents: int = GRID_MIN_AGENTS) -> np.ndarray:
     """Along RVO2's own trajectory, |our new velocity - RVO2's| per step, max over agents (steps,)."""
-    p = PARAMS
     sim = rvo2_simulator(scene, time_step)
     n = len(scene["radius"])
     o = build_obstacles(scene["walls"][None])
@@ -122,18 +127,20 @@ def one_step_errors(scene: dict, steps: int, time_step: float,
         sim.do_step()
         theirs = np.array([sim.get_agent_velocity(i).to_tuple() for i in range(n)])
         ours = np.zeros((1, n, 2))
-        orca_velocities(pos[None], vel[None], scene["radius"][None], scene["max_speed"][None], pref[None],
-                        everyone, everyone, p["neighbor_dist"], p["max_neighbors"], p["time_horizon"],
-                        p["time_horizon_obst"], time_step, o.point, o.direction, o.next_index,
-                        o.prev_index, o.convex, o.count, ours, grid_min_agents)
+        orca_velocities(ORCAAgents(pos[None], vel[None], scene["radius"][None], scene["max_speed"][None], pref[None],
+                                   everyone, everyone), settings(time_step), o, ours, grid_min_agents)
         errors.append(np.abs(ours[0] - theirs).max())
     return np.array(errors)
+
+
+def settings(time_step: float) -> ORCASettings:
+    p = PARAMS
+    return ORCASettings(p["neighbor_dist"], p["max_neighbors"], p["time_horizon"], p["time_horizon_obst"], time_step)
 
 
 def run_kernel(scene: dict, steps: int, time_step: float, grid_min_agents: int = GRID_MIN_AGENTS,
                bounded_min_agents: int = BOUNDED_MIN_AGENTS) -> np.ndarray:
     """Positions (steps + 1, A, 2) from our kernel, every agent seeing every other."""
-    p = PARAMS
     pos = scene["position"][None].astype(np.float64).copy()
     vel = scene["velocity"][None].astype(np.float64).copy()
     radius = scene["radius"][None]
@@ -144,10 +151,8 @@ def run_kernel(scene: dict, steps: int, time_step: float, grid_min_agents: int =
     new_vel = np.zeros_like(vel)
     for _ in range(steps):
         pref = preferred_velocity(pos, scene["goal"][None], speed)
-        orca_velocities(pos, vel, radius, speed, pref, all_agents, all_agents, p["neighbor_dist"],
-                        p["max_neighbors"], p["time_horizon"], p["time_horizon_obst"], time_step,
-                        o.point, o.direction, o.next_index, o.prev_index, o.convex, o.count, new_vel,
-                        grid_min_agents, bounded_min_agents)
+        orca_velocities(ORCAAgents(pos, vel, radius, speed, pref, all_agents, all_agents), settings(time_step), o,
+                        new_vel, grid_min_agents, bounded_min_agents)
         # RVO2 stores state in float32; round ours the same way so that only the algorithm differs.
         vel = new_vel.astype(np.float32).astype(np.float64)
         pos = (pos.astype(np.float32) + vel.astype(np.float32) * np.float32(time_step)).astype(np.float64)

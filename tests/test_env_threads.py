@@ -45,9 +45,9 @@ def test_humans_on_three_threads_play_the_episodes_of_one_bit_for_bit(monkeypatc
     batches = []
     kernel = getattr(module, kernel_name)
 
-    def counted(position, *args):
-        batches.append(position.shape[0])
-        return kernel(position, *args)
+    def counted(first, *args):  # (ORCA's first argument is its ORCAAgents, social force's the positions)
+        batches.append((first.position if isinstance(first, tuple) else first).shape[0])
+        return kernel(first, *args)
 
     monkeypatch.setattr(module, kernel_name, counted)
     one_rewards, one_state = play(preset, overrides, 1, 60)
@@ -79,18 +79,19 @@ def scene_batch(seeds: range) -> tuple[tuple[np.ndarray, ...], np.ndarray, np.nd
         pref[e, :n] = preferred_velocity(s["position"], s["goal"], s["max_speed"])
         position[e, n:] = 100.0 + np.arange(agents - n)[:, None]  # padding: far away, never computed nor seen
         present[e, :n], segments[e, :w], active[e, :w] = True, s["walls"], True
-    return (position, velocity, radius, speed, pref, present, present.copy()), segments, active, goal
+    return orca_module.ORCAAgents(position, velocity, radius, speed, pref, present, present.copy()), segments, active, goal
 
 
 def test_orca_in_chunks_of_envs_gives_each_env_the_velocities_of_its_own_scene(monkeypatch):
     agents, segments, active, _ = scene_batch(range(1, 40, 2))
-    params = (PARAMS["neighbor_dist"], PARAMS["max_neighbors"], PARAMS["time_horizon"], PARAMS["time_horizon_obst"],
-              0.25)
-    whole = orca_module.solve(agents, build_obstacles(segments, active), *params, threads=1)
-    alone = [orca_module.solve(tuple(a[e:e + 1] for a in agents), build_obstacles(segments[e:e + 1], active[e:e + 1]),
-                               *params)[0] for e in range(len(segments))]
+    params = orca_module.ORCASettings(PARAMS["neighbor_dist"], PARAMS["max_neighbors"], PARAMS["time_horizon"],
+                                      PARAMS["time_horizon_obst"], 0.25)
+    whole = orca_module.solve(agents, build_obstacles(segments, active), params, threads=1)
+    alone = [orca_module.solve(orca_module.ORCAAgents(*(a[e:e + 1] for a in agents)),
+                               build_obstacles(segments[e:e + 1], active[e:e + 1]), params)[0]
+             for e in range(len(segments))]
     monkeypatch.setattr(env_threads, "MIN_ITEMS_PER_CHUNK", 1)
-    chunked = orca_module.solve(agents, build_obstacles(segments, active), *params, threads=3)
+    chunked = orca_module.solve(agents, build_obstacles(segments, active), params, threads=3)
     np.testing.assert_array_equal(chunked, whole)
     np.testing.assert_array_equal(whole, np.array(alone))
     assert np.abs(whole[agents[5]]).max() > 0  # (the scenes' agents move)

@@ -9,7 +9,7 @@ import numpy as np
 from pydantic import Field, PositiveFloat, PositiveInt
 
 from crowdnav.sim.humans.base import HUMAN_MODELS
-from crowdnav.sim.humans.orca_kernel import AgentArrays, solve
+from crowdnav.sim.humans.orca_kernel import AgentArrays, ORCASettings, solve
 from crowdnav.sim.jit import kernel
 from crowdnav.sim.registry import ComponentConfig
 from crowdnav.sim.state import WorldState
@@ -60,8 +60,8 @@ class ORCAHumans:
         fill_agents(s.human_position, s.human_velocity, s.human_radius, s.human_v_pref, s.human_active, s.human_goal,
                     s.robot_position, s.robot_velocity, s.robot_radius, s.robot_v_pref, s.robot_visible, running,
                     p.radius_margin, *agents)
-        out = solve(agents, o, p.neighbor_dist, p.max_neighbors, p.time_horizon,
-                    p.time_horizon_obst, time_step, self.threads)
+        out = solve(agents, o, ORCASettings(p.neighbor_dist, p.max_neighbors, p.time_horizon, p.time_horizon_obst,
+                                            time_step), self.threads)
         return out[:, :-1]
 
 

@@ -12,6 +12,7 @@ Hill, licensed under the Apache License, Version 2.0.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
@@ -466,97 +467,101 @@ def _grid_neighbors(position, e, i, px, py, range_sq, max_neighbors, grid, cell_
     return n_nb
 
 
-def orca_velocities(position, velocity, radius, max_speed, pref_velocity, compute, observable,
-                    neighbor_dist, max_neighbors, time_horizon, time_horizon_obst, time_step,
-                    o_point, o_dir, o_next, o_prev, o_convex, o_count, out, grid_min_agents,
-                    bounded_min_agents=BOUNDED_MIN_AGENTS):
-    """New ORCA velocities of every agent with `compute` set, in every env.
+class ORCAAgents(NamedTuple):
+    """The agents of E envs, A each, as ORCA reads them."""
 
-    Args:
-        position, velocity, pref_velocity: (E, A, 2) metres, m/s.
-        radius, max_speed: (E, A) metres (already inflated), m/s.
-        compute: (E, A) agents whose velocity is computed; others keep out[e, i] untouched.
-        observable: (E, A) agents that others react to (inactive agents and an invisible robot
-            are not observable).
-        neighbor_dist: metres; max_neighbors: count; time_horizon, time_horizon_obst, time_step:
-            seconds.
-        o_*: wall vertices from `crowdnav.sim.obstacles.build_obstacles`.
-        out: (E, A, 2) written in place.
-        grid_min_agents: from this many agents per env on, neighbours are found through a uniform
-            grid (same neighbours, same order as the brute-force scan, up to exact distance ties).
-        bounded_min_agents: from this many agents per env on (below the grid), by the bounded
-            scan (`_scan_neighbors`: the same neighbours in the same order as the plain scan).
+    position: np.ndarray  # (E, A, 2) metres
+    velocity: np.ndarray  # (E, A, 2) m/s
+    radius: np.ndarray  # (E, A) metres, already inflated
+    max_speed: np.ndarray  # (E, A) m/s
+    pref_velocity: np.ndarray  # (E, A, 2) m/s
+    compute: np.ndarray  # (E, A) bool: agents whose velocity is computed; others keep theirs in `out`
+    observable: np.ndarray  # (E, A) bool: agents others react to (not inactive ones nor an invisible robot)
+
+
+class ORCASettings(NamedTuple):
+    """RVO2's parameters shared by every agent, and the step."""
+
+    neighbor_dist: float  # metres
+    max_neighbors: int
+    time_horizon: float  # seconds
+    time_horizon_obst: float  # seconds
+    time_step: float  # seconds
+
+
+def orca_velocities(agents: ORCAAgents, settings: ORCASettings, obstacles: ObstacleArrays, out: np.ndarray,
+                    grid_min_agents: int = GRID_MIN_AGENTS, bounded_min_agents: int = BOUNDED_MIN_AGENTS) -> None:
+    """New ORCA velocities (E, A, 2) into `out` of every agent with `compute` set, in every env,
+    with the walls of `obstacles` (`crowdnav.sim.obstacles.build_obstacles`).
+
+    grid_min_agents: from this many agents per env on, neighbours are found through a uniform grid
+    (same neighbours, same order as the brute-force scan, up to exact distance ties);
+    bounded_min_agents: from this many agents per env on (below the grid), by the bounded scan
+    (`_scan_neighbors`: the same neighbours in the same order as the plain scan).
     """
-    walls, search = kernel_options((o_point, o_dir, o_next, o_prev, o_convex, o_count), position.shape[1],
-                                   grid_min_agents, bounded_min_agents)
-    orca_kernel(position, velocity, radius, max_speed, pref_velocity, compute, observable,
-                neighbor_dist, max_neighbors, time_horizon, time_horizon_obst, time_step, *walls, out, *search)
+    walls, search = kernel_options(obstacles, agents.position.shape[1], grid_min_agents, bounded_min_agents)
+    orca_kernel(agents, settings, walls, out, *search)
 
 
 class AgentArrays:
-    """The kernel's agent inputs (position, velocity, radius, max speed, preferred velocity,
-    computed, observable) for one batch shape, allocated once and refilled by their owner."""
+    """The kernel's ORCAAgents for one batch shape, allocated once and refilled by their owner."""
 
     def __init__(self) -> None:
-        self._arrays: tuple[np.ndarray, ...] = ()
+        self._arrays: ORCAAgents | None = None
 
-    def get(self, num_envs: int, num_agents: int) -> tuple[np.ndarray, ...]:
+    def get(self, num_envs: int, num_agents: int) -> ORCAAgents:
         shape = (num_envs, num_agents)
-        if not self._arrays or self._arrays[0].shape[:2] != shape:
-            self._arrays = (np.empty(shape + (2,)), np.empty(shape + (2,)), np.empty(shape), np.empty(shape),
-                            np.empty(shape + (2,)), np.empty(shape, dtype=np.bool_), np.empty(shape, dtype=np.bool_))
+        if self._arrays is None or self._arrays.position.shape[:2] != shape:
+            self._arrays = ORCAAgents(np.empty(shape + (2,)), np.empty(shape + (2,)), np.empty(shape), np.empty(shape),
+                                      np.empty(shape + (2,)), np.empty(shape, dtype=np.bool_),
+                                      np.empty(shape, dtype=np.bool_))
         return self._arrays
 
 
-def solve(agents: tuple[np.ndarray, ...], obstacles: ObstacleArrays, neighbor_dist: float, max_neighbors: int,
-          time_horizon: float, time_horizon_obst: float, time_step: float, threads: int = 1) -> np.ndarray:
+def solve(agents: ORCAAgents, obstacles: ObstacleArrays, settings: ORCASettings, threads: int = 1) -> np.ndarray:
     """New velocities (E, A, 2) of the computed agents among `agents` (from `AgentArrays`), zero
     for the others, with the walls of `obstacles`; on up to `threads` threads for large batches
     (`crowdnav.sim.env_threads`: the same velocities)."""
-    out = np.zeros(agents[0].shape)
+    out = np.zeros(agents.position.shape)
     num_envs, num_agents = out.shape[0], out.shape[1]
     walls, search = kernel_options(obstacles, num_agents, GRID_MIN_AGENTS, BOUNDED_MIN_AGENTS)
-    params = (float(neighbor_dist), int(max_neighbors), float(time_horizon), float(time_horizon_obst),
-              float(time_step))
+    settings = ORCASettings(float(settings.neighbor_dist), int(settings.max_neighbors), float(settings.time_horizon),
+                            float(settings.time_horizon_obst), float(settings.time_step))  # (one numba type)
 
     if len(env_chunks(num_envs, num_agents, threads)) == 1:  # (slicing eight arrays costs as much as a small step)
-        orca_kernel(*agents, *params, *walls, out, *search)
+        orca_kernel(agents, settings, walls, out, *search)
         return out
 
     def envs(first: int, end: int) -> None:
         chunk = slice(first, end)
-        orca_kernel(*(a[chunk] for a in agents), *params, *(None if w is None else w[chunk] for w in walls),
-                    out[chunk], *search)
+        orca_kernel(ORCAAgents(*(a[chunk] for a in agents)), settings,
+                    None if walls is None else ObstacleArrays(*(w[chunk] for w in walls)), out[chunk], *search)
 
     run_over_envs(envs, num_envs, num_agents, threads)
     return out
 
 
-NO_WALLS = (None,) * 6
-
-
-def kernel_options(walls, n_agents, grid_min_agents, bounded_min_agents):
-    """(the six wall arrays o_* of `walls` (an ObstacleArrays, or a tuple in its order) or six Nones,
-    (use_grid, bounded_scan)) for `orca_kernel`, each flag True or None: None prunes the wall, grid
-    or bounded-scan code from the compiled kernel (numba drops `x is None` branches on None
-    arguments), so that a run without walls or large crowds compiles far less (and unboxes fewer
-    arrays per call)."""
-    o_point, o_count = walls[0], walls[-1]
-    any_wall = o_point.shape[1] > 0 and bool(o_count.any())  # (a scene without wall slots skips the .any())
+def kernel_options(walls: ObstacleArrays, n_agents: int, grid_min_agents: int, bounded_min_agents: int):
+    """(`walls`, or None where no env has one, (use_grid, bounded_scan)) for `orca_kernel`, each
+    flag True or None: None prunes the wall, grid or bounded-scan code from the compiled kernel
+    (numba drops `x is None` branches on None arguments), so that a run without walls or large
+    crowds compiles far less."""
+    any_wall = walls.point.shape[1] > 0 and bool(walls.count.any())  # (a scene without wall slots skips the .any())
     use_grid = n_agents >= grid_min_agents
     bounded_scan = not use_grid and n_agents >= bounded_min_agents
-    return (walls if any_wall else NO_WALLS), (True if use_grid else None, True if bounded_scan else None)
+    return (walls if any_wall else None), (True if use_grid else None, True if bounded_scan else None)
 
 
 @kernel
-def orca_kernel(position, velocity, radius, max_speed, pref_velocity, compute, observable,
-                neighbor_dist, max_neighbors, time_horizon, time_horizon_obst, time_step,
-                o_point, o_dir, o_next, o_prev, o_convex, o_count, out, use_grid, bounded_scan):
-    """`orca_velocities` for jitted callers, with the o_*, use_grid and bounded_scan from
-    `kernel_options`."""
+def orca_kernel(agents, settings, walls, out, use_grid, bounded_scan):
+    """`orca_velocities` of ORCAAgents with ORCASettings, with `walls` (an ObstacleArrays or None),
+    use_grid and bounded_scan from `kernel_options`."""
+    position, velocity, radius, max_speed, pref_velocity, compute, observable = agents
+    neighbor_dist, max_neighbors, time_horizon, time_horizon_obst, time_step = settings
     n_envs, n_agents = position.shape[0], position.shape[1]
     max_obst = 0
-    if o_point is not None:
+    if walls is not None:
+        o_point, o_dir, o_next, o_prev, o_convex, o_count = walls
         max_obst = o_point.shape[1]
     lines = np.empty((max_neighbors + max_obst, 4))
     proj = np.empty((max_neighbors + max_obst, 4))
@@ -564,7 +569,7 @@ def orca_kernel(position, velocity, radius, max_speed, pref_velocity, compute, o
     nb_idx = np.empty(max_neighbors + n_agents + 1, dtype=np.int64)  # the scan sorts its candidates here
     # Scratch of the walls, the bounded scan and the grid only where they run (a lone env's step
     # is bound by such calls).
-    if o_point is not None:
+    if walls is not None:
         obst_dist = np.empty(max_obst + 1)
         obst_idx = np.empty(max_obst + 1, dtype=np.int64)
     if bounded_scan is not None:
@@ -585,7 +590,7 @@ def orca_kernel(position, velocity, radius, max_speed, pref_velocity, compute, o
             vx, vy = velocity[e, i, 0], velocity[e, i, 1]
             r_i = radius[e, i]
             n_lines = np.int64(0)
-            if o_point is not None:
+            if walls is not None:
                 n_lines = _obstacle_lines(px, py, vx, vy, r_i, time_horizon_obst, max_speed[e, i], e,
                                           o_point, o_dir, o_next, o_prev, o_convex, o_count,
                                           obst_dist, obst_idx, lines)
