@@ -163,6 +163,7 @@ def test_a_sweep_on_local_processes_uses_the_plugins_components(plugin_path, tmp
 
 
 @pytest.mark.slow
+@pytest.mark.xdist_group("test_sweeps")  # `ray stop` stops every cluster on the machine: never beside the sweep tests'
 def test_a_sweep_on_a_local_ray_cluster_uses_the_plugins_components(plugin_path, tmp_path):
     ray_bin = shutil.which("ray", path=os.path.dirname(sys.executable))
     assert ray_bin, "the ray extra is installed by the README's test command"
