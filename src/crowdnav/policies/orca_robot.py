@@ -7,7 +7,7 @@ import numpy as np
 from crowdnav.envs.observation import HUMAN, ROBOT
 from crowdnav.policies.base import velocity_to_action
 from crowdnav.sim.humans.orca import ORCAParams
-from crowdnav.sim.humans.orca_kernel import AgentArrays, ORCASettings, solve
+from crowdnav.sim.humans.orca_kernel import AgentArrays, solve
 from crowdnav.sim.jit import kernel
 from crowdnav.sim.obstacles import ObstacleArrays, build_obstacles, no_obstacles
 
@@ -27,6 +27,7 @@ class ORCARobot:
                  kinematics: str = "holonomic") -> None:
         self.time_step = time_step
         self.params = params
+        self._settings = params.settings(time_step)
         self.safety_space = safety_space
         self.kinematics = kinematics
         self._walls_key: bytes | None = None
@@ -50,8 +51,7 @@ class ORCARobot:
         robot, humans, p = obs["robot"], obs["humans"], self.params
         agents = self._agents.get(humans.shape[0], humans.shape[1] + 1)
         _fill_agents(robot, humans, obs["human_mask"], float(p.radius_margin + self.safety_space), *agents)
-        out = solve(agents, self._obstacles_for(obs), ORCASettings(p.neighbor_dist, p.max_neighbors, p.time_horizon,
-                                                                   p.time_horizon_obst, self.time_step))
+        out = solve(agents, self._obstacles_for(obs), self._settings)
         return velocity_to_action(out[:, 0], robot[:, ROBOT.heading], self.kinematics)
 
 

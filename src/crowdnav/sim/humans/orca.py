@@ -36,6 +36,12 @@ class ORCAParams:
     time_horizon_obst: float = 5.0
     radius_margin: float = 0.01  # CrowdNav inflates every radius by this much inside ORCA
 
+    def settings(self, time_step: float) -> ORCASettings:
+        """The kernel's ORCASettings for steps of `time_step` seconds (floats and an int, whatever
+        the caller passed: one compiled kernel)."""
+        return ORCASettings(float(self.neighbor_dist), int(self.max_neighbors), float(self.time_horizon),
+                            float(self.time_horizon_obst), float(time_step))
+
 
 def orca_params(config: ORCAConfig) -> ORCAParams:
     return ORCAParams(config.neighbor_dist, config.max_neighbors, config.time_horizon, config.time_horizon_obst,
@@ -53,6 +59,7 @@ class ORCAHumans:
         self.params = params
         self.threads = threads
         self._agents = AgentArrays()
+        self._settings = params.settings(0.25)
 
     def velocities(self, state: WorldState, time_step: float, running: np.ndarray) -> np.ndarray:
         p, s, o = self.params, state, state.obstacles
@@ -60,8 +67,9 @@ class ORCAHumans:
         fill_agents(s.human_position, s.human_velocity, s.human_radius, s.human_v_pref, s.human_active, s.human_goal,
                     s.robot_position, s.robot_velocity, s.robot_radius, s.robot_v_pref, s.robot_visible, running,
                     p.radius_margin, *agents)
-        out = solve(agents, o, ORCASettings(p.neighbor_dist, p.max_neighbors, p.time_horizon, p.time_horizon_obst,
-                                            time_step), self.threads)
+        if self._settings.time_step != time_step:
+            self._settings = p.settings(time_step)
+        out = solve(agents, o, self._settings, self.threads)
         return out[:, :-1]
 
 

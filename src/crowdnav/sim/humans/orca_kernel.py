@@ -525,10 +525,7 @@ def solve(agents: ORCAAgents, obstacles: ObstacleArrays, settings: ORCASettings,
     out = np.zeros(agents.position.shape)
     num_envs, num_agents = out.shape[0], out.shape[1]
     walls, search = kernel_options(obstacles, num_agents, GRID_MIN_AGENTS, BOUNDED_MIN_AGENTS)
-    settings = ORCASettings(float(settings.neighbor_dist), int(settings.max_neighbors), float(settings.time_horizon),
-                            float(settings.time_horizon_obst), float(settings.time_step))  # (one numba type)
-
-    if len(env_chunks(num_envs, num_agents, threads)) == 1:  # (slicing eight arrays costs as much as a small step)
+    if threads <= 1 or len(env_chunks(num_envs, num_agents, threads)) == 1:  # (slicing costs as much as a small step)
         orca_kernel(agents, settings, walls, out, *search)
         return out
 
