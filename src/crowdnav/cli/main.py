@@ -357,7 +357,7 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-FIRST_RUN_NOTE = ("crowdnav: compiling its numba kernels for this machine, once (about 20-60 s; "
+FIRST_RUN_NOTE = ("crowdnav: compiling its numba kernels for this machine, once (about 10-30 s; "
                   "later runs load them from numba's cache; `crowdnav warmup` compiles them all ahead)")
 
 
