@@ -98,7 +98,7 @@ def cmd_train(args: argparse.Namespace) -> int:
         overrides = dict(parse_override(text) for text in args.set)
         announce_first_run()
         model = train_policy(args.policy, args.preset, overrides, args.out, resume=args.resume,
-                             progress=not args.quiet, tensorboard=args.tensorboard)
+                             progress=not args.quiet, tensorboard=args.tensorboard, device=args.device)
     except ValueError as err:
         return _fail(str(err))
     print(f"wrote {model} (best on validation), {Path(args.out) / 'metrics.csv'} and the checkpoint")
@@ -303,6 +303,8 @@ def build_parser() -> argparse.ArgumentParser:
                     help="override a training field, e.g. --set rl_episodes=2000 or --set env_preset=square_crossing")
     tr.add_argument("--out", required=True, help="run directory (model.pt, checkpoint.pt, metrics.csv)")
     tr.add_argument("--resume", action="store_true", help="continue the run in --out from its checkpoint (a larger --set rl_episodes=N trains it longer)")
+    tr.add_argument("--device", default="auto", choices=("auto", "cpu", "cuda"),
+                    help="where PPO's updates run: auto takes a GPU when torch sees one (value networks: the CPU)")
     tr.add_argument("--tensorboard", action="store_true",
                     help="also log to --out/tensorboard (needs: pip install 'crowdnav[tensorboard]')")
     tr.add_argument("-q", "--quiet", action="store_true", help="no progress bars")

@@ -156,6 +156,33 @@ class GroupObservation(DefaultObservation):
         return obs
 
 
+WORLD_FIELDS = ("human_position", "human_velocity", "human_goal", "human_radius", "human_v_pref", "human_group",
+                "human_active", "robot_position", "robot_velocity", "robot_goal", "robot_radius", "robot_v_pref",
+                "robot_heading", "robot_visible", "walls", "wall_active", "time")
+
+
+class WorldObservation:
+    """The simulator's whole state, field by field (`WORLD_FIELDS`, flags as int8): privileged, for
+    a planner that may copy the true world (`crowdnav.policies.privileged_rollout`)."""
+
+    def space(self, max_humans: int, max_walls: int) -> spaces.Dict:
+        n, w = max_humans, max_walls
+        shapes = {"human_position": (n, 2), "human_velocity": (n, 2), "human_goal": (n, 2), "human_radius": (n,),
+                  "human_v_pref": (n,), "robot_position": (2,), "robot_velocity": (2,), "robot_goal": (2,),
+                  "robot_radius": (), "robot_v_pref": (), "robot_heading": (), "walls": (w, 4), "time": ()}
+        items: dict[str, spaces.Space] = {k: spaces.Box(-BIG, BIG, shape, np.float64) for k, shape in shapes.items()}
+        items["human_group"] = spaces.Box(-1, np.iinfo(np.int32).max, (n,), np.int64)
+        items.update(human_active=mask_space(n), robot_visible=spaces.Box(0, 1, (), np.int8), wall_active=mask_space(w))
+        return spaces.Dict({k: items[k] for k in WORLD_FIELDS})
+
+    def observe(self, state: WorldState) -> dict[str, np.ndarray]:
+        obs = {name: getattr(state, name).copy() for name in WORLD_FIELDS}
+        for flag in ("human_active", "robot_visible", "wall_active"):
+            obs[flag] = obs[flag].astype(np.int8)
+        return obs
+
+
+OBSERVATIONS.register(plain_config("world", WorldObservation.__doc__))(lambda config: WorldObservation())
 OBSERVATIONS.register(plain_config("humans", DefaultObservation.__doc__))(lambda config: DefaultObservation())
 OBSERVATIONS.register(plain_config("groups", "GroupNav's reduced state, one row per walking group."))(
     lambda config: GroupObservation())

@@ -16,7 +16,7 @@ from crowdnav.sim.record import EpisodeRecord, save_record
 from crowdnav.sim.splits import case_seed, split_size
 
 EPISODE_COLUMNS = ("outcome", "time", "discounted_return", "discomfort_steps", "steps", "path_length", "min_gap",
-                   "intrusions", "intrusion_steps", "human_speed")
+                   "intrusions", "intrusion_steps", "human_speed", "longest_stand")
 
 
 class Evaluation(NamedTuple):

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from crowdnav.sim.metrics import EpisodeMetrics
+from crowdnav.sim.metrics import FREEZE_SECONDS, EpisodeMetrics
 from crowdnav.sim.outcome import outcome_kind
 
 STANDARD_RATES = ("collision", "timeout", "intrusion")  # outcomes whose rates every summary reports
@@ -77,6 +77,8 @@ def summarize(metrics: list[EpisodeMetrics]) -> dict[str, Estimate | int]:
         "intrusions_per_episode": mean(np.array([m.intrusions for m in metrics], dtype=float)),
         "intrusion_step_fraction": rate(sum(m.intrusion_steps for m in metrics), steps),
         "human_speed": mean(np.array([m.human_speed for m in metrics])),
+        # Episodes where the robot stood (under 0.1 m/s) away from its goal for 3 s or more.
+        "freezing_rate": rate(sum(m.longest_stand >= FREEZE_SECONDS - 1e-9 for m in metrics), n),
     }
 
 
@@ -94,6 +96,7 @@ LABELS = {
     "intrusions_per_episode": "groups intruded per episode",
     "intrusion_step_fraction": "steps inside a group space",
     "human_speed": "humans' mean speed (m/s)",
+    "freezing_rate": "freezing rate (stood 3 s off the goal)",
 }
 
 

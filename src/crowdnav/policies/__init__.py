@@ -21,7 +21,7 @@ if TYPE_CHECKING:
 
 # A factory takes its (fieldless) section, the setting and the keyword options of `make_policy`.
 POLICIES: Registry[RobotPolicy] = Registry("policy")
-SCRIPTED_POLICIES = ("orca", "social_force", "linear")
+SCRIPTED_POLICIES = ("orca", "social_force", "linear", "privileged_rollout")  # no model, no torch
 LEARNED_POLICIES = ("cadrl", "lstm_rl", "sarl", "lm_sarl")
 
 
@@ -70,6 +70,15 @@ def _ppo(name: str) -> Callable[..., RobotPolicy]:
         return load_ppo(name, path, config.robot.v_pref)
 
     return build
+
+
+@POLICIES.register(plain_config("privileged_rollout", "The ceiling: each lattice action played forward in copies of "
+                                "the true world (privileged, not deployable)."))
+def _privileged_rollout(_: ComponentConfig, config: SimConfig, components: Components | None = None,
+                        **__: Any) -> RobotPolicy:
+    from crowdnav.policies.privileged_rollout import PrivilegedRollout
+
+    return PrivilegedRollout(config, components=components)
 
 
 for _name in PPO_NAMES:

@@ -30,6 +30,21 @@ def velocity_to_action(velocity: np.ndarray, heading: np.ndarray, kinematics: st
     return np.stack([speed, rotation], axis=1)
 
 
+def toward_goal(robot: np.ndarray) -> np.ndarray:
+    """Velocities (E, 2) straight to each robot's goal at its preferred speed, slowing to arrive
+    within one step of a second (the batched robot observation (E, 9))."""
+    to_goal = robot[:, ROBOT.goal] - robot[:, ROBOT.position]
+    distance = np.hypot(to_goal[:, 0], to_goal[:, 1])
+    speed = np.minimum(robot[:, ROBOT.v_pref], distance)
+    return to_goal * (speed / np.maximum(distance, 1e-12))[:, None]
+
+
+def nobody_observed(obs: dict[str, np.ndarray]) -> np.ndarray:
+    """(E,) envs whose observation holds no human (nor group) at all."""
+    mask = obs["human_mask"] if "human_mask" in obs else obs["group_mask"]
+    return ~mask.astype(bool).any(axis=1)
+
+
 def robot_fields(obs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     """Named columns of the batched robot observation."""
     r = obs["robot"]

@@ -15,6 +15,7 @@ from crowdnav.envs.actions import holonomic_lattice
 from crowdnav.envs.rollout import Decision
 from crowdnav.policies.model_files import MODEL_FILE, ModelFileError, read_model_file
 from crowdnav.policies.networks.attention_extractor import AttentionExtractor
+from crowdnav.policies.value_planner import alone_to_goal
 
 PPO_POLICIES = {"ppo": "humans", "ppo_group": "groups"}  # policy -> the observation it reads
 
@@ -60,19 +61,20 @@ class PPORobot:
         """`act`, with the critic's value of the state and the attention over the observed humans
         (or groups, for the reduced group state)."""
         keys = self.policy.observation_space.spaces
-        tensors = {k: torch.as_tensor(obs[k], dtype=torch.float32) for k in keys}
+        device = self.policy.device  # (a model still on the GPU it trained on takes its inputs there)
+        tensors = {k: torch.as_tensor(obs[k], dtype=torch.float32, device=device) for k in keys}
         with torch.inference_mode():
             inputs = preprocess_obs(tensors, self.policy.observation_space)
             features, attention = self.policy.pi_features_extractor.features_and_attention(inputs)
             latent = self.policy.mlp_extractor.forward_actor(features)
-            action = self.policy._get_action_dist_from_latent(latent).mode().numpy()
+            action = self.policy._get_action_dist_from_latent(latent).mode().cpu().numpy()
             decision = None
             if report:
-                value = self.policy.predict_values(inputs).squeeze(-1).numpy()
-                decision = Decision(value, attention.numpy(), self.observation)
+                value = self.policy.predict_values(inputs).squeeze(-1).cpu().numpy()
+                decision = Decision(value, attention.cpu().numpy(), self.observation)
         if self.actions is not None:
-            return self.actions[action.astype(np.int64)], decision
-        return np.clip(action.astype(np.float64), -self.v_pref, self.v_pref), decision
+            return alone_to_goal(obs, self.actions[action.astype(np.int64)]), decision
+        return alone_to_goal(obs, np.clip(action.astype(np.float64), -self.v_pref, self.v_pref)), decision
 
 
 def load_ppo(name: str, path: str | Path, v_pref: float) -> PPORobot:

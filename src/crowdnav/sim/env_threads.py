@@ -20,8 +20,7 @@ if TYPE_CHECKING:
 
 # Agents (env x agent pairs) per chunk at least, so that a chunk's work outweighs handing it to a
 # thread: evaluate's batches of 100 envs of CrowdNav's 5 humans stay on one thread; of 20 humans
-# they run on two, 1.35-1.37x faster, and 1024 envs of 5 humans 1.10-1.12x (BENCHMARKS.md,
-# `python benchmarks/bench_env_threads.py`).
+# they run on two, and 1024 envs of 5 humans (`python benchmarks/bench_env_threads.py` measures it).
 MIN_ITEMS_PER_CHUNK = 1024
 CHUNKS_PER_THREAD = 4
 

@@ -10,6 +10,9 @@ from crowdnav.sim.groups import group_gaps, max_groups
 from crowdnav.sim.outcome import COLLISION, SUCCESS
 from crowdnav.sim.record import EpisodeRecord
 
+FREEZE_SPEED = 0.1  # m/s: a robot slower than this stands
+FREEZE_SECONDS = 3.0  # standing this long away from its goal is freezing
+
 
 @dataclass(frozen=True)
 class EpisodeMetrics:
@@ -24,6 +27,18 @@ class EpisodeMetrics:
     intrusions: int  # groups whose space the robot's disc entered, each counted once
     intrusion_steps: int  # steps that ended inside some group's space
     human_speed: float  # mean speed of the humans over the episode's steps, m/s
+    longest_stand: float  # seconds: the longest run of steps the robot stood away from its goal
+
+
+def longest_stand(record: EpisodeRecord) -> float:
+    """The longest run of consecutive steps (seconds) in which the robot moved slower than
+    FREEZE_SPEED and ended the step farther than its radius from its goal."""
+    speed = np.hypot(*record.robot_velocity[1:].T)  # the velocity of each of the T steps
+    away = np.hypot(*(record.robot_position[1:] - record.robot_goal).T) > record.robot_radius
+    standing = np.concatenate([[False], (speed < FREEZE_SPEED) & away, [False]])
+    edges = np.flatnonzero(np.diff(standing.astype(np.int8)))  # starts and ends of the runs, in pairs
+    runs = edges[1::2] - edges[::2]
+    return float(runs.max() * record.time_step) if runs.size else 0.0
 
 
 def step_group_gaps(record: EpisodeRecord) -> np.ndarray:
@@ -60,4 +75,5 @@ def episode_metrics(record: EpisodeRecord, gamma: float, discomfort_dist: float)
         intrusions=int(inside.any(axis=0).sum()),
         intrusion_steps=int(inside.any(axis=1).sum()),
         human_speed=float(speeds.mean()) if speeds.size else float("nan"),
+        longest_stand=longest_stand(record),
     )

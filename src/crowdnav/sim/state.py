@@ -101,10 +101,11 @@ def empty_state(num_envs: int, max_humans: int, max_walls: int) -> WorldState:
 
 @dataclass(frozen=True)
 class EpisodeStarts:
-    """Initial states of K episodes with the same N humans, no walls and one robot setting, as a
+    """Initial states of K episodes of up to N humans, no walls and one robot setting, as a
     batched scenario draws them: human_position, human_goal (K, N, 2); human_radius,
     human_v_pref (K, N); the humans start at rest, in the groups of human_group (K, N; -1 for a
-    lone walker) or, without it, all alone."""
+    lone walker) or, without it, all alone; the first human_count (K,) of each episode are real
+    (all N without it). The robot's start and goal are (2,) for every episode or (K, 2)."""
 
     human_position: np.ndarray
     human_goal: np.ndarray
@@ -116,6 +117,7 @@ class EpisodeStarts:
     robot_v_pref: float
     robot_heading: float
     human_group: np.ndarray | None = None
+    human_count: np.ndarray | None = None  # (K,) humans of each episode (the rest padding); None: all N
 
 
 def load_episodes(state: WorldState, envs: np.ndarray, starts: EpisodeStarts, robot_visible: bool) -> None:
@@ -125,7 +127,7 @@ def load_episodes(state: WorldState, envs: np.ndarray, starts: EpisodeStarts, ro
         raise ValueError(f"episode has {n} humans but the state holds at most {state.max_humans}")
     for name in ("human_active", "human_position", "human_goal", "human_velocity", "walls", "wall_active"):
         getattr(state, name)[envs] = 0
-    state.human_active[envs, :n] = True
+    state.human_active[envs, :n] = True if starts.human_count is None else np.arange(n) < starts.human_count[:, None]
     state.human_position[envs, :n] = starts.human_position
     state.human_goal[envs, :n] = starts.human_goal
     state.human_radius[envs, :n] = starts.human_radius

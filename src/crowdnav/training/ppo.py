@@ -15,7 +15,7 @@ from __future__ import annotations
 import logging
 import time
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any, Callable, Literal
 
 import numpy as np
 import torch
@@ -74,6 +74,7 @@ class PPOConfig(BaseModel):
     batch_size: PositiveInt = 1024
     n_epochs: PositiveInt = 4
     learning_rate: PositiveFloat = 3e-4
+    learning_rate_final: PositiveFloat | None = None  # falls linearly to this over the run; None: constant
     gamma: float = Field(0.99, gt=0.0, le=1.0)  # per step
     gae_lambda: float = Field(0.95, ge=0.0, le=1.0)
     clip_range: PositiveFloat = 0.2
@@ -105,6 +106,11 @@ PPO_PRESETS: dict[str, dict[str, Any]] = {
     "default": {},
     # Relaxed (intrusions only measured) for the first half of the steps, then strict.
     "curriculum": {"curriculum": [{"name": "relaxed", "env_overrides": RELAXED, "max_steps": 750_000}]},
+    # Across crowd sizes (0-50 humans drawn per episode), longer, larger rollouts, a falling rate,
+    # validation on 240 cases of every size.
+    "density": {"env_preset": "group_strict_ladder", "num_envs": 128, "n_steps": 128, "batch_size": 4096,
+                "total_steps": 5_000_000, "learning_rate_final": 3e-5, "val_every_steps": 250_000,
+                "val_episodes": 240},
     "smoke": {"num_envs": 8, "total_steps": 2048, "n_steps": 64, "batch_size": 256, "n_epochs": 2,
               "val_every_steps": 1024, "val_episodes": 10},
 }
@@ -197,7 +203,7 @@ class RunCallback(BaseCallback):
         score = row["val_success"] * 1000 + row["val_return"]
         if score > s.best:
             s.best = score
-            save_atomic({"policy": c.policy, "state_dict": self.model.policy.state_dict(),
+            save_atomic({"policy": c.policy, "state_dict": on_cpu(self.model.policy.state_dict()),
                          "info": model_info(self.model, c, {k: v for k, v in row.items() if k != "phase"})},
                         self.out / MODEL_FILE)
         row["seconds"] = round(s.seconds, 1)
@@ -236,6 +242,18 @@ class RunCallback(BaseCallback):
         self.bar.close()
 
 
+def on_cpu(value: Any) -> Any:
+    """Tensors (in nested dicts and lists, as state dicts hold them) moved to the CPU, so that a
+    model or checkpoint trained on a GPU loads anywhere."""
+    if isinstance(value, torch.Tensor):
+        return value.cpu()
+    if isinstance(value, dict):
+        return {k: on_cpu(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [on_cpu(v) for v in value]
+    return value
+
+
 def _tensors(value: Any) -> Any:
     """Arrays as tensors, recursively, so that torch's weights_only loader reads them back."""
     if isinstance(value, np.ndarray):
@@ -261,19 +279,19 @@ def checkpoint_state(model: PPO, venv: SB3VecEnv, state: RunState) -> dict[str, 
     numpy_rng = np.random.get_state(legacy=False)  # SB3 draws the minibatch order from it
     return _tensors({
         "run_state": state.model_dump(), "num_timesteps": int(model.num_timesteps),
-        "policy": model.policy.state_dict(), "optimizer": model.policy.optimizer.state_dict(),
+        "policy": on_cpu(model.policy.state_dict()), "optimizer": on_cpu(model.policy.optimizer.state_dict()),
         "torch_rng": torch.get_rng_state(), "numpy_rng": numpy_rng, "env": venv.env.snapshot(),
         "episode_starts": np.asarray(model._last_episode_starts, dtype=bool),
     })
 
 
-def resume_model(config: PPOConfig, checkpoint: Path) -> tuple[PPO, SB3VecEnv, RunState]:
+def resume_model(config: PPOConfig, checkpoint: Path, device: str = "cpu") -> tuple[PPO, SB3VecEnv, RunState]:
     """The model, envs and run state exactly as the checkpoint left them."""
     saved = _arrays(read_checkpoint(checkpoint))
     try:
         state = RunState.model_validate(saved["run_state"])
         venv = make_venv(config, state.stage)
-        model = new_model(config, venv)
+        model = new_model(config, venv, device)
         model.policy.load_state_dict({k: torch.from_numpy(v) for k, v in saved["policy"].items()})
         model.policy.optimizer.load_state_dict(_tensors(saved["optimizer"]))
         venv.env.restore(saved["env"])
@@ -299,17 +317,26 @@ def make_venv(config: PPOConfig, stage: int) -> SB3VecEnv:
                           observation=config.observation, max_humans=most)
 
 
-def new_model(config: PPOConfig, venv: SB3VecEnv) -> PPO:
+def learning_rate(config: PPOConfig) -> float | Callable[[float], float]:
+    """The optimiser's rate: constant, or falling linearly to `learning_rate_final` over the run
+    (SB3 passes the fraction of the run left, 1 to 0; a resumed run continues the schedule)."""
+    start, final = config.learning_rate, config.learning_rate_final
+    if final is None:
+        return start
+    return lambda remaining: final + (start - final) * remaining
+
+
+def new_model(config: PPOConfig, venv: SB3VecEnv, device: str = "cpu") -> PPO:
     return PPO("MultiInputPolicy", venv, n_steps=config.n_steps, batch_size=config.batch_size,
-               n_epochs=config.n_epochs, learning_rate=config.learning_rate, gamma=config.gamma,
+               n_epochs=config.n_epochs, learning_rate=learning_rate(config), gamma=config.gamma,
                gae_lambda=config.gae_lambda, clip_range=config.clip_range, ent_coef=config.ent_coef,
-               seed=config.seed, device="cpu",
+               seed=config.seed, device=device,
                policy_kwargs={"net_arch": list(config.net_arch), "features_extractor_class": AttentionExtractor,
                               "features_extractor_kwargs": {"entities": config.observation}})
 
 
 def train_ppo(config: PPOConfig, out_dir: str | Path, resume: bool = False, progress: bool = True,
-              tensorboard: bool = False, stop_after: int | None = None) -> Path:
+              tensorboard: bool = False, stop_after: int | None = None, device: str = "cpu") -> Path:
     """Train a PPO robot into `out_dir` (model.pt best on validation, checkpoint.pt and its readable
     checkpoint.json, metrics.csv, train_config.yaml) and return the model's path.
 
@@ -318,6 +345,7 @@ def train_ppo(config: PPOConfig, out_dir: str | Path, resume: bool = False, prog
             not stopped; a run killed before its first checkpoint starts again.
         stop_after: stop after the update of the first rollout past this many steps, as an
             interruption would.
+        device: the torch device of the policy's updates ("cpu" or "cuda"; the envs step on the CPU).
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -329,14 +357,14 @@ def train_ppo(config: PPOConfig, out_dir: str | Path, resume: bool = False, prog
         saved = yaml.safe_load((out / "train_config.yaml").read_text())["ppo_config"]
         if PPOConfig.model_validate(saved) != config:
             raise ValueError("the checkpoint was written with another PPO config; pass the same options")
-        model, venv, state = resume_model(config, checkpoint)
+        model, venv, state = resume_model(config, checkpoint, device)
         log.info("resumed %s at %d steps", out, state.steps)
     elif not resume and (checkpoint.exists() or (out / "metrics.csv").exists()):
         raise ValueError(f"{out} already holds a training run: pass --resume to continue it or pick a new --out")
     else:  # a new run, or one killed before its first checkpoint, which starts again
         state = RunState()
         venv = make_venv(config, 0)
-        model = new_model(config, venv)
+        model = new_model(config, venv, device)
         write_text_atomic(out / "train_config.yaml", yaml.safe_dump(
             {"crowdnav_version": crowdnav.__version__, "ppo_config": config.model_dump(mode="json"),
              "target_setting": config.target_setting().model_dump(mode="json")}, sort_keys=False))

@@ -10,6 +10,7 @@ from crowdnav.sim.robot import RobotConfig
 from crowdnav.sim.scenarios.base import SCENARIOS, CrowdConfig, Scenario
 from crowdnav.sim.scenarios.circle_crossing import CircleCrossing, CircleCrossingConfig
 from crowdnav.sim.scenarios.corridor import Corridor, CorridorConfig
+from crowdnav.sim.scenarios.crowd_sizes import CrowdSizes, CrowdSizesConfig
 from crowdnav.sim.scenarios.group_crossing import GroupCrossing, GroupCrossingConfig
 from crowdnav.sim.scenarios.mixed import Mixed, MixedConfig
 from crowdnav.sim.scenarios.square_crossing import SquareCrossing, SquareCrossingConfig
@@ -21,4 +22,4 @@ def make_scenario(config: ComponentConfig, robot: RobotConfig) -> Scenario:
 
 __all__ = ["Scenario", "SCENARIOS", "CrowdConfig", "make_scenario", "CircleCrossing", "CircleCrossingConfig",
            "SquareCrossing", "SquareCrossingConfig", "GroupCrossing", "GroupCrossingConfig", "Mixed", "MixedConfig",
-           "Corridor", "CorridorConfig"]
+           "Corridor", "CorridorConfig", "CrowdSizes", "CrowdSizesConfig"]
