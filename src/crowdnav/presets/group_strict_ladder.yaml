@@ -7,3 +7,4 @@ scenario: {type: crowd_sizes}
 human_model: {type: social_force}
 robot: {visible: true}
 termination: {type: groups, intrusion: end}
+splits: {val: 240, test: 500}  # validation sees every rung often enough to select on

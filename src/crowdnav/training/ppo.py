@@ -122,7 +122,10 @@ def load_ppo_config(preset: str, policy: str, overrides: dict[str, Any] | None =
     data = apply_overrides({"policy": policy, **PPO_PRESETS[preset]}, overrides or {})
     try:
         config = PPOConfig.model_validate(data)
-        config.target_setting()
+        target = config.target_setting()
+        if config.val_episodes > target.splits.val:
+            raise ConfigError(f"val_episodes={config.val_episodes} exceed the {config.env_preset} setting's "
+                              f"{target.splits.val} validation cases (its splits.val)")
         for stage in range(len(config.curriculum) + 1):
             config.stage_setting(stage)
     except ValidationError as err:
