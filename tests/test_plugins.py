@@ -9,9 +9,6 @@ from __future__ import annotations
 import csv
 import json
 import os
-import secrets
-import shutil
-import socket
 import subprocess
 import sys
 from pathlib import Path
@@ -19,94 +16,20 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from toy_plugin import with_plugin_path
 
 pytestmark = pytest.mark.xdist_group("test_plugins")
 
-PLUGIN = '''
-from typing import Literal
-
-import numpy as np
-
-from crowdnav.sim.humans import HUMAN_MODELS
-from crowdnav.sim.registry import ComponentConfig
-from crowdnav.sim.rewards import REWARDS
-from crowdnav.sim.scenarios import SCENARIOS, CrowdConfig
-from crowdnav.sim.scenarios.base import Placement, episode
-
-
-class StatuesConfig(ComponentConfig):
-    """Humans frozen where they stand."""
-    type: Literal["toy_statues"] = "toy_statues"
-    pose: str = "still"
-
-
-@HUMAN_MODELS.register(StatuesConfig)
-class Statues:
-    def __init__(self, config):
-        self.config = config
-
-    def velocities(self, state, time_step, running):
-        return np.zeros_like(state.human_position)
-
-
-class GoalOnlyConfig(ComponentConfig):
-    """A bonus on reaching the goal, nothing else."""
-    type: Literal["toy_goal_only"] = "toy_goal_only"
-    bonus: float = 2.0
-
-
-@REWARDS.register(GoalOnlyConfig)
-class GoalOnly:
-    def __init__(self, config):
-        self.bonus = config.bonus
-
-    def __call__(self, ctx, outcome):
-        goal = (outcome == 1) * self.bonus
-        return goal, {"goal": goal}
-
-
-class LineConfig(CrowdConfig):
-    """Humans standing on the line y = 0, `spacing` apart, left of the robot's path."""
-    type: Literal["toy_line"] = "toy_line"
-    spacing: float = 1.0
-
-
-@SCENARIOS.register(LineConfig)
-class Line:
-    max_walls = 0
-
-    def __init__(self, config, robot):
-        self.config, self.robot = config, robot
-        self.max_humans = config.num_humans
-
-    def sample(self, rng):
-        placement = Placement(np.array([0.0, -4.0]), np.array([0.0, 4.0]), self.robot.radius, 0.0)
-        for i in range(self.config.num_humans):
-            point = np.array([-(i + 1) * self.config.spacing, 0.0])
-            placement.add(point, point, self.config.human_radius)
-        return episode(placement, [1.0] * self.config.num_humans, self.robot, np.pi / 2)
-
-    def new_goal(self, rng, position):
-        return position.copy()
-'''
-
-ENTRY_POINTS = "[crowdnav.plugins]\ntoy = crowdnav_toy_plugin\n"
 OVERRIDES = ["scenario.type=toy_line", "scenario.num_humans=3", "human_model=toy_statues", "reward.type=toy_goal_only"]
 
 
 @pytest.fixture(scope="module")
-def plugin_path(tmp_path_factory) -> Path:
-    root = tmp_path_factory.mktemp("site")
-    (root / "crowdnav_toy_plugin.py").write_text(PLUGIN)
-    info = root / "crowdnav_toy_plugin-0.1.dist-info"
-    info.mkdir()
-    (info / "METADATA").write_text("Metadata-Version: 2.1\nName: crowdnav-toy-plugin\nVersion: 0.1\n")
-    (info / "entry_points.txt").write_text(ENTRY_POINTS)
-    return root
+def plugin_path(toy_plugin_path) -> Path:
+    return toy_plugin_path
 
 
 def plugin_env(plugin_path: Path) -> dict[str, str]:
-    return {**os.environ, "PYTHONPATH": os.pathsep.join(filter(None, [str(plugin_path), os.environ.get("PYTHONPATH")]))}
+    return with_plugin_path(dict(os.environ), plugin_path)
 
 
 def crowdnav(plugin_path: Path, *argv: str, timeout: int = 300) -> subprocess.CompletedProcess:
@@ -163,24 +86,12 @@ def test_a_sweep_on_local_processes_uses_the_plugins_components(plugin_path, tmp
 
 
 @pytest.mark.slow
-@pytest.mark.xdist_group("test_sweeps")  # `ray stop` stops every cluster on the machine: never beside the sweep tests'
-def test_a_sweep_on_a_local_ray_cluster_uses_the_plugins_components(plugin_path, tmp_path):
-    ray_bin = shutil.which("ray", path=os.path.dirname(sys.executable))
-    assert ray_bin, "the ray extra is installed by the README's test command"
-    token = tmp_path / "token"
-    token.write_text(secrets.token_hex(32))
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        port = s.getsockname()[1]
-    env = {**plugin_env(plugin_path), "RAY_AUTH_TOKEN_PATH": str(token)}  # the workers start with the plugin's path
-    subprocess.run([ray_bin, "start", "--head", "--node-ip-address=127.0.0.1", f"--port={port}", "--num-cpus=2",
-                    "--include-dashboard=false", "--disable-usage-stats"], env=env, check=True, capture_output=True)
-    try:
-        proc = subprocess.run([sys.executable, "-m", "crowdnav", "sweep", str(sweep_spec(tmp_path)), "--out",
-                               str(tmp_path / "out"), "--ray", f"127.0.0.1:{port}", "-q"], capture_output=True,
-                              text=True, env=env, timeout=600)
-        assert proc.returncode == 0, proc.stderr
-    finally:
-        subprocess.run([ray_bin, "stop", "--force"], env=env, capture_output=True)
+@pytest.mark.xdist_group("test_sweeps")  # the one local Ray cluster of this worker (tests/conftest.py)
+def test_a_sweep_on_a_local_ray_cluster_uses_the_plugins_components(plugin_path, tmp_path, ray_cluster):
+    # The cluster's workers start with the plugin's path (conftest), as an installed package's would.
+    proc = subprocess.run([sys.executable, "-m", "crowdnav", "sweep", str(sweep_spec(tmp_path)), "--out",
+                           str(tmp_path / "out"), "--ray", ray_cluster, "-q"], capture_output=True, text=True,
+                          env=plugin_env(plugin_path), timeout=600)
+    assert proc.returncode == 0, proc.stderr
     rows = sweep_rows(tmp_path / "out")
     assert len(rows) == 2 and {float(r["success_rate"]) for r in rows} == {1.0}

@@ -5,10 +5,7 @@ from __future__ import annotations
 
 import json
 import os
-import secrets
-import shutil
 import signal
-import socket
 import subprocess
 import sys
 import threading
@@ -46,31 +43,6 @@ def serial_sweep(tmp_path_factory) -> Path:
 @pytest.fixture(scope="module")
 def serial_results(serial_sweep) -> str:
     return (serial_sweep / "results.csv").read_text()
-
-
-@pytest.fixture(scope="module")
-def ray_cluster(tmp_path_factory):
-    """A real Ray head on 127.0.0.1, started here and stopped afterwards."""
-    ray_bin = shutil.which("ray", path=os.path.dirname(sys.executable))
-    assert ray_bin, "the ray extra is installed by the README's test command"
-    token = tmp_path_factory.mktemp("ray") / "token"
-    token.write_text(secrets.token_hex(32))
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        port = s.getsockname()[1]
-    env = {**os.environ, "RAY_AUTH_TOKEN_PATH": str(token)}
-    subprocess.run([ray_bin, "start", "--head", "--node-ip-address=127.0.0.1", f"--port={port}", "--num-cpus=2",
-                    "--include-dashboard=false", "--disable-usage-stats"], env=env, check=True, capture_output=True)
-    previous = os.environ.get("RAY_AUTH_TOKEN_PATH")
-    os.environ["RAY_AUTH_TOKEN_PATH"] = str(token)
-    try:
-        yield f"127.0.0.1:{port}"
-    finally:
-        subprocess.run([ray_bin, "stop", "--force"], env=env, capture_output=True)
-        if previous is None:
-            os.environ.pop("RAY_AUTH_TOKEN_PATH", None)
-        else:
-            os.environ["RAY_AUTH_TOKEN_PATH"] = previous
 
 
 def kill_first_running_cell(out: Path, stop: threading.Event) -> list[int]:
