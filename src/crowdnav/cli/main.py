@@ -33,6 +33,9 @@ def check_policy_options(args: argparse.Namespace) -> None:
     if args.threads is not None:
         if args.threads < 1:
             raise ValueError(f"--threads must be at least 1, got {args.threads}")
+        if args.threads > (os.cpu_count() or 1):
+            raise ValueError(f"--threads {args.threads} exceeds this machine's {os.cpu_count()} CPUs (each thread "
+                             "beyond them only waits)")
         if args.policy in SCRIPTED_POLICIES:
             raise ValueError(f"--threads applies to learned policies only; {args.policy} is scripted and uses no torch")
 

@@ -120,6 +120,7 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
         self.action_space = batch_space(self.single_action_space, num_envs)
         self._seed_rng = np.random.default_rng()
         self._ended = np.zeros(num_envs, dtype=bool)  # episode over, not yet restarted
+        self._started = False  # reset has drawn the episodes
         # `running` while no episode has ended (writable, as a read-only array would be another numba type)
         self._everyone = np.ones(num_envs, dtype=bool)
         self.episode_seeds = np.zeros(num_envs, dtype=np.int64)
@@ -156,6 +157,7 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
         self.sim.rngs = [generator_from_state(v) for v in snapshot["rngs"]]
         self.sim.forget_planned()
         self._seed_rng = generator_from_state(snapshot["seed_rng"])
+        self._started = True
         self._ended[...] = snapshot["ended"]
         self.episode_seeds[...] = snapshot["episode_seeds"]
 
@@ -182,12 +184,16 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
         self.sim.reset(seeds, envs)
         self.episode_seeds[envs] = seeds
         self._ended[envs] = False
+        self._started = True
         return self.observe(), {"episode_seed": self.episode_seeds.copy()}
 
     def robot_actions(self, actions: np.ndarray) -> np.ndarray:
         """The robot actions (E, 2) in the kinematics' units of `actions` from the action space."""
         if self.actions is not None:
-            index = np.asarray(actions, dtype=np.int64).reshape(self.num_envs)
+            given = np.asarray(actions)
+            if given.dtype.kind not in "iu" and not (given.dtype.kind == "f" and np.array_equal(given, np.round(given))):
+                raise ValueError(f"discrete actions are whole numbers in [0, {len(self.actions)}), got {actions!r}")
+            index = given.astype(np.int64).reshape(self.num_envs)
             if index.min() < 0 or index.max() >= len(self.actions):  # (faster than two .any() on few envs)
                 raise ValueError(f"actions must lie in [0, {len(self.actions)})")
             return self.actions[index]
@@ -207,6 +213,8 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
         self.episode_seeds[envs] = seeds
 
     def step(self, actions: np.ndarray):
+        if not self._started:
+            raise RuntimeError("call reset() before step(): no episode has been drawn yet")
         some_ended = np.count_nonzero(self._ended) > 0  # (count_nonzero: faster than .any() on few envs)
         running = ~self._ended if some_ended else self._everyone
         result = self.sim.step(self.robot_actions(actions), running=running)

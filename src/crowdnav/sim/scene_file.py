@@ -105,6 +105,8 @@ def load_scenario_file(path: str | Path) -> ScenarioFile:
     """Parse and validate a scenario file (.yaml, .yml or .json)."""
     path = Path(path)
     spec = read_config_file(path, ScenarioFile, ScenarioFileError, "scenario file")
+    if not spec.humans and spec.robot is None:
+        raise ScenarioFileError(f"{path}: no humans and no robot: nothing to simulate")
     starts = [(f"humans.{k}", h.position) for k, h in enumerate(spec.humans)]
     if spec.robot is not None:
         starts.append(("robot", spec.robot.position))

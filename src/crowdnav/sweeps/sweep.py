@@ -26,7 +26,20 @@ from crowdnav.viz.bars import bar_chart
 SEED_PARAMS = ("seed", "train.seed")  # cells that differ only in these are seeds of one setting
 SUMMARY_METRICS = ("success_rate", "collision_rate", "timeout_rate", "intrusion_rate", "time_to_goal",
                    "discounted_return")
-T_975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306, 9: 2.262}
+T_975 = {1: 12.706204736, 2: 4.302652730, 3: 3.182446305, 4: 2.776445105, 5: 2.570581836, 6: 2.446911851,
+         7: 2.364624252, 8: 2.306004135, 9: 2.262157163}  # Student's t, two-sided 95%, few degrees of freedom
+Z_975 = 1.959963984540054
+
+
+def t_975(dof: int) -> float:
+    """Student's t quantile 0.975 for `dof` degrees of freedom: the table above, then the
+    Cornish-Fisher expansion around the normal quantile (within 1e-5 from 10 on)."""
+    if dof in T_975:
+        return T_975[dof]
+    z, v = Z_975, float(dof)
+    return (z + (z**3 + z) / (4 * v) + (5 * z**5 + 16 * z**3 + 3 * z) / (96 * v**2)
+            + (3 * z**7 + 19 * z**5 + 17 * z**3 - 15 * z) / (384 * v**3)
+            + (79 * z**9 + 776 * z**7 + 1482 * z**5 - 1920 * z**3 - 945 * z) / (92160 * v**4))
 
 
 def run_sweep(spec: SweepSpec, out: str | Path, workers: int = 1, ray_address: str | None = None,
@@ -100,7 +113,7 @@ def mean_interval(values: list[float]) -> tuple[float, float, float]:
     mean = float(np.mean(values))
     if len(values) < 2:
         return mean, mean, mean
-    t = T_975.get(len(values) - 1, 1.96)
+    t = t_975(len(values) - 1)
     half = t * float(np.std(values, ddof=1)) / math.sqrt(len(values))
     return mean, mean - half, mean + half
 

@@ -20,7 +20,7 @@ from typing import Any, Callable, Literal
 import numpy as np
 import torch
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, PositiveInt, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, PositiveInt, ValidationError, model_validator
 from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import BaseCallback
 from tqdm.auto import tqdm
@@ -55,6 +55,12 @@ class CurriculumStage(BaseModel):
     env_overrides: dict[str, Any] = {}  # on top of the run's env_preset and env_overrides
     max_steps: PositiveInt | None = None  # move on after this many env steps in the stage
     promote_success: float | None = Field(None, gt=0.0, le=1.0)  # ... or once validation in it reaches this
+
+    @model_validator(mode="after")
+    def _ends(self) -> CurriculumStage:
+        if self.max_steps is None and self.promote_success is None:
+            raise ValueError(f"curriculum stage {self.name!r} would never end: give max_steps, promote_success or both")
+        return self
 
 
 class PPOConfig(BaseModel):

@@ -1,0 +1,60 @@
+"""Bad input gets a clear error, not a silent wrong result: a step before any reset, a fractional
+discrete action, more torch threads than CPUs, a curriculum stage that never ends, a scene file
+with nobody in it; sweep intervals use Student's t for any number of seeds."""
+
+from __future__ import annotations
+
+import math
+import os
+
+import numpy as np
+import pytest
+
+from crowdnav.cli.main import main
+from crowdnav.envs import CrowdNavEnv, CrowdNavVectorEnv
+from crowdnav.presets import ConfigError
+from crowdnav.sweeps.sweep import mean_interval, t_975
+from crowdnav.training.ppo import load_ppo_config
+
+
+def test_a_step_before_any_reset_is_refused():
+    with pytest.raises(RuntimeError, match=r"call reset\(\) before step\(\)"):
+        CrowdNavVectorEnv(2).step(np.zeros(2, dtype=int))
+    with pytest.raises(RuntimeError, match=r"call reset\(\) before step\(\)"):
+        CrowdNavEnv().step(0)
+
+
+def test_a_fractional_discrete_action_is_refused_and_a_whole_float_taken():
+    env = CrowdNavEnv()
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="discrete actions are whole numbers"):
+        env.step(3.7)
+    env.step(3.0)
+    env.step(np.int64(4))
+
+
+def test_more_torch_threads_than_cpus_are_refused(capsys):
+    assert main(["evaluate", "--policy", "sarl", "--threads", str((os.cpu_count() or 1) + 1), "--episodes", "1"]) == 2
+    assert "exceeds this machine's" in capsys.readouterr().err
+
+
+def test_a_curriculum_stage_that_never_ends_is_refused():
+    with pytest.raises(ConfigError, match="curriculum stage 'forever' would never end"):
+        load_ppo_config("default", "ppo_group", {"curriculum": [{"name": "forever"}]})
+
+
+def test_a_scene_file_without_anyone_is_refused(tmp_path, capsys):
+    scene = tmp_path / "empty.yaml"
+    scene.write_text("time_step: 0.25\n")
+    assert main(["simulate", str(scene), "--steps", "3", "--out", str(tmp_path / "out.npz")]) == 2
+    assert "nothing to simulate" in capsys.readouterr().err and not (tmp_path / "out.npz").exists()
+
+
+def test_sweep_intervals_use_students_t_for_any_number_of_seeds():
+    stats = pytest.importorskip("scipy.stats")  # the reference
+    for dof in (1, 2, 5, 9, 10, 11, 15, 30, 100):
+        assert t_975(dof) == pytest.approx(stats.t.ppf(0.975, dof), abs=2e-5), dof
+    values = list(np.linspace(0.5, 0.7, 12))
+    mean, low, high = mean_interval(values)
+    half = stats.t.ppf(0.975, 11) * np.std(values, ddof=1) / math.sqrt(12)
+    assert (low, high) == pytest.approx((mean - half, mean + half), abs=1e-6)
