@@ -287,3 +287,13 @@ def test_a_privileged_single_env_observes_the_humans_next_velocities_as_the_vect
             np.testing.assert_array_equal(single[key], batch[key][0], err_msg=key)
         assert (reward, terminated, truncated, info["outcome"]) == (rewards[0], terminateds[0], truncateds[0],
                                                                    infos["outcome"][0])
+
+
+def test_import_crowdnav_registers_the_ids_without_loading_the_envs():
+    import subprocess
+    import sys
+
+    code = ("import sys, gymnasium as gym, crowdnav; loaded = 'crowdnav.envs.crowd_env' in sys.modules; "
+            "env = gym.make('crowdnav/CrowdNav-v0'); print(loaded, env.unwrapped.config.scenario.num_humans)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
+    assert out == ["False", "5"]

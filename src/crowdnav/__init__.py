@@ -1,9 +1,13 @@
 """crowdnav: fast batched crowd navigation simulation, environments, policies and evaluation.
 
-Importing `crowdnav` loads nothing heavy; `import crowdnav.envs` registers the Gymnasium ids
-(`crowdnav/CrowdNav-v0`, ...), and `gym.make("crowdnav.envs:crowdnav/CrowdNav-v0")` works without it.
+Importing `crowdnav` registers the Gymnasium ids (`crowdnav/CrowdNav-v0`, ...: entry-point strings
+only, `gym.make` loads the environments) and loads nothing else heavy.
 """
 
 from __future__ import annotations
 
+from crowdnav.registration import register_envs
+
 __version__ = "0.1.0"
+
+register_envs()
