@@ -58,3 +58,16 @@ def test_sweep_intervals_use_students_t_for_any_number_of_seeds():
     mean, low, high = mean_interval(values)
     half = stats.t.ppf(0.975, 11) * np.std(values, ddof=1) / math.sqrt(12)
     assert (low, high) == pytest.approx((mean - half, mean + half), abs=1e-6)
+
+
+def test_view_never_writes_over_a_runs_own_files(tmp_path, capsys):
+    run = tmp_path / "run"
+    assert main(["evaluate", "--policy", "linear", "--episodes", "2", "-q", "--out", str(run)]) == 0
+    table = (run / "episodes.csv").read_text()
+    for target in (run / "episodes.csv", run / "episodes" / "episode_100.npz", run / "summary.json"):
+        before = target.read_bytes()
+        assert main(["view", str(run), "--out", str(target)]) == 2
+        assert "is not an .html file" in capsys.readouterr().err
+        assert target.read_bytes() == before
+    assert (run / "episodes.csv").read_text() == table
+    assert main(["view", str(run)]) == 0 and (run / "viewer.html").exists()

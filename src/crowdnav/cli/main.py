@@ -199,6 +199,8 @@ def cmd_view(args: argparse.Namespace) -> int:
     out = Path(args.out) if args.out else Path(args.run) / "viewer.html"
     if out.is_dir():
         return _fail(f"--out {out} is a directory; give a file name, e.g. {out / 'viewer.html'}")
+    if out.suffix.lower() not in (".html", ".htm"):  # (never over a run's own data: episodes.csv, records)
+        return _fail(f"--out {out} is not an .html file; give the viewer's file name, e.g. {out.with_suffix('.html')}")
     try:
         run = load_evaluation(args.run)
         path = write_viewer(run, out)
