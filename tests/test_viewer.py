@@ -149,3 +149,24 @@ def test_report_of_two_runs_renders_with_both_runs_numbers(runs, browser, tmp_pa
     assert console_errors(browser) == []
     markdown = (out / "report.md").read_text()
     assert f"| orca | orca | 30 | {load_evaluation(runs / 'orca').summary['success_rate']:.3f} [" in markdown
+
+
+def test_markup_in_a_runs_files_stays_text(runs, browser, tmp_path):
+    import shutil
+
+    run = tmp_path / "hostile"
+    shutil.copytree(runs / "orca", run)
+    rows = episodes_csv(run)
+    attack = '<img src=x onerror="window.__pwned=1">'
+    rows[0]["outcome"] = attack
+    with open(run / "episodes.csv", "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    assert main(["view", str(run)]) == 0
+    open_page(browser, run / "viewer.html")
+    for row in browser.find_elements("css selector", "#episode-list tbody tr")[:2]:
+        row.click()  # (its metrics table too)
+    assert browser.execute_script("return window.__pwned") is None
+    texts = [cell.text for cell in browser.find_elements("css selector", "#episode-list td")]
+    assert attack in texts and not browser.find_elements("css selector", "#episode-list img, #episode-metrics img")
