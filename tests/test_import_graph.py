@@ -17,6 +17,17 @@ def module_name(path: Path) -> str:
     return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
 
 
+def external_imports(path: Path) -> set[str]:
+    """The top-level names of the non-crowdnav packages a module imports, anywhere in it."""
+    names = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            names |= {alias.name.split(".")[0] for alias in node.names}
+        elif isinstance(node, ast.ImportFrom) and not node.level and node.module:
+            names.add(node.module.split(".")[0])
+    return names - {"crowdnav"}
+
+
 def import_graph() -> dict[str, set[str]]:
     """Module -> the crowdnav modules it imports (a `from package import name` of a submodule counts
     as that submodule)."""
@@ -78,3 +89,9 @@ def test_layers_import_one_way():
     wrong = [(a, b) for a, targets in import_graph().items() for b in targets
              if layer(a) is not None and layer(b) is not None and layer(b) > layer(a)]
     assert wrong == []
+
+
+def test_the_simulator_imports_no_gymnasium_torch_or_matplotlib_anywhere():
+    heavy = {"gymnasium", "torch", "matplotlib"}
+    offending = {str(p.relative_to(PACKAGE)): sorted(external_imports(p) & heavy) for p in (PACKAGE / "sim").rglob("*.py")}
+    assert {k: v for k, v in offending.items() if v} == {}

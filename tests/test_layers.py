@@ -13,11 +13,13 @@ def run(code: str) -> str:
     return proc.stdout.strip()
 
 
-def test_the_simulator_imports_no_gymnasium_torch_or_matplotlib():
+def test_the_simulator_imports_no_torch_or_matplotlib():
+    # (gymnasium is imported by `import crowdnav` itself, to register the env ids; no module of
+    # the simulator imports it: tests/test_import_graph.py)
     out = run("""
         import sys
         import crowdnav.sim, crowdnav.sim.simulator, crowdnav.sim.metrics, crowdnav.sim.record
-        print(sorted(m for m in ("gymnasium", "torch", "matplotlib") if m in sys.modules))
+        print(sorted(m for m in ("torch", "matplotlib") if m in sys.modules))
     """)
     assert out == "[]"
 
