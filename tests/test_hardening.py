@@ -71,3 +71,16 @@ def test_view_never_writes_over_a_runs_own_files(tmp_path, capsys):
         assert target.read_bytes() == before
     assert (run / "episodes.csv").read_text() == table
     assert main(["view", str(run)]) == 0 and (run / "viewer.html").exists()
+
+
+def test_a_training_run_that_diverges_stops_and_saves_no_model(tmp_path, capsys):
+    out = tmp_path / "run"
+    assert main(["train", "--policy", "sarl", "--preset", "smoke", "--set", "il_learning_rate=1e10", "--out",
+                 str(out), "-q"]) == 2
+    assert "training diverged" in capsys.readouterr().err
+    assert not (out / "model.pt").exists()
+
+
+def test_an_infinite_ppo_learning_rate_is_refused():
+    with pytest.raises(ConfigError, match="learning_rate"):
+        load_ppo_config("smoke", "ppo_group", {"learning_rate": float("inf")})

@@ -37,6 +37,7 @@ from crowdnav.sim.config import SimConfig
 from crowdnav.sim.metrics import episode_metrics
 from crowdnav.sim.splits import case_seed
 from crowdnav.training.checkpoint import read_checkpoint
+from crowdnav.training.divergence import check_finite
 from crowdnav.training.run_log import RunLog
 
 log = logging.getLogger(__name__)
@@ -66,7 +67,7 @@ class CurriculumStage(BaseModel):
 class PPOConfig(BaseModel):
     """PPO on a crowdnav setting. Steps are env steps (all envs counted); times in seconds."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
     policy: Literal["ppo", "ppo_group"] = "ppo_group"
     env_preset: str = "group_strict"  # the target setting: validation and the final stage
@@ -209,6 +210,7 @@ class RunCallback(BaseCallback):
                 update={"reward": c.target_setting().reward}), c.val_episodes)
             row["stage_success"] = in_stage["val_success"]
             promote |= in_stage["val_success"] >= stage.promote_success
+        check_finite(self.model.policy)
         score = row["val_success"] * 1000 + row["val_return"]
         if score > s.best:
             s.best = score

@@ -38,6 +38,7 @@ from crowdnav.sim.simulator import Components, make_reward, make_termination
 from crowdnav.sim.splits import case_seed, random_train_seed
 from crowdnav.training.checkpoint import read_checkpoint
 from crowdnav.training.config import TrainConfig
+from crowdnav.training.divergence import check_finite
 from crowdnav.training.replay import Batch, ReplayMemory
 from crowdnav.training.run_log import RunLog
 from crowdnav.training.targets import discounted_returns, td_targets
@@ -107,6 +108,8 @@ def sgd_step(network: nn.Module, optimizer: torch.optim.Optimizer, batch: Batch,
     value = network(*(torch.from_numpy(x) for x in (batch.robot, batch.humans, batch.mask)))["value"]
     loss = nn.functional.mse_loss(value, target)
     optimizer.zero_grad()
+    if not torch.isfinite(loss):
+        check_finite(network, float(loss.item()))
     loss.backward()
     optimizer.step()
     return float(loss.item())
@@ -223,6 +226,7 @@ def imitation_phase(run: Run, out: Path, run_log: RunLog, progress: bool) -> Non
 
 def keep_best(run: Run, out: Path, row: dict[str, Any]) -> None:
     """Save the network when validation beats the best so far (success first, then return)."""
+    check_finite(run.network)
     score = row["val_success"] * 1000 + row["val_return"]
     if score > run.best:
         run.best = score
