@@ -84,3 +84,15 @@ def test_a_training_run_that_diverges_stops_and_saves_no_model(tmp_path, capsys)
 def test_an_infinite_ppo_learning_rate_is_refused():
     with pytest.raises(ConfigError, match="learning_rate"):
         load_ppo_config("smoke", "ppo_group", {"learning_rate": float("inf")})
+
+
+@pytest.mark.parametrize("grid, message", [
+    ("{seed: [0, 1]}", "seed is the training seed: a sweep without a train step has none to vary"),
+    ("{train.rl_episodes: [10, 20]}", "train.rl_episodes: a sweep without a train step trains nothing"),
+    ("{env.scenario.num_humans: [3, 3.0]}", "two cells have the same parameters"),
+])
+def test_a_sweep_whose_cells_would_replicate_one_run_is_refused(tmp_path, capsys, grid, message):
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(f"policy: orca\nevaluate: {{episodes: 2}}\ngrid: {grid}\n")
+    assert main(["sweep", str(spec), "--out", str(tmp_path / "out"), "-q"]) == 2
+    assert message in capsys.readouterr().err and not (tmp_path / "out" / "cells").exists()

@@ -149,14 +149,14 @@ def test_grid_bundles_vary_parameters_together():
 
 
 def test_a_grid_of_whole_config_sections_is_summarised_per_section(tmp_path):
-    """Grid values may be mappings (a reward section, as in the reward study); the summary
-    groups the seeds of each one."""
+    """Grid values may be mappings (a reward section, as in the reward study); the summary has a
+    row for each one. (An evaluate-only sweep has no seeds to vary: they would replicate one run.)"""
     rewards = [{"env.reward": {"type": "crowdnav"}}, {"env.reward": {"type": "progress", "c_disc": 0.5}}]
     spec = load_spec(write_spec(tmp_path, {"policy": "orca", "evaluate": {"preset": "crowdnav", "episodes": 3},
-                                           "grid": {"seed": [0, 1], "reward": rewards}}))
+                                           "grid": {"reward": rewards}}))
     run_sweep(spec, tmp_path / "out", progress=False)
     rows = (tmp_path / "out" / "summary.md").read_text().splitlines()[2:]
-    assert len(rows) == 2 and all("| 2 |" in row for row in rows)
+    assert len(rows) == 2 and all("| 1 |" in row for row in rows)
     assert '"progress"' in rows[1] and (tmp_path / "out" / "success_rate.png").is_file()
 
 

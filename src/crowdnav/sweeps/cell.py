@@ -42,6 +42,13 @@ def check_cell(spec: SweepSpec, params: dict[str, Any], base: str) -> None:
     from crowdnav.policies import PPO_NAMES, SCRIPTED_POLICIES
 
     policy, train, env, evaluation = settings(spec, params)
+    if spec.train is None:  # (they would change nothing: cells that differ only by them replicate one run)
+        trained = [k for k in params if k.startswith("train.")]
+        if trained:
+            raise ValueError(f"{', '.join(trained)}: a sweep without a train step trains nothing")
+        if "seed" in params and "model" not in params:
+            raise ValueError("seed is the training seed: a sweep without a train step has none to vary "
+                             "(give it with the model it trained, as a grid entry {seed: S, model: PATH})")
     config = load_preset(spec.evaluate.preset, evaluation)
     model = model_path(params, base)
     if model is not None:

@@ -82,9 +82,9 @@ class SweepSpec(_Strict):
         cells = product + [dict(c) for c in self.cells]
         if not cells:
             raise SweepSpecError("the sweep has no cells: give a non-empty grid or cells")
-        ids = [cell_id(c) for c in cells]
-        if len(set(ids)) != len(ids):
-            raise SweepSpecError("two cells have the same parameters")
+        for i, cell in enumerate(cells):  # by value: seed 1 and seed 1.0 are one cell
+            if any(cell == other for other in cells[:i]):
+                raise SweepSpecError(f"two cells have the same parameters: {cell}")
         return cells
 
 
