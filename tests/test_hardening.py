@@ -96,3 +96,34 @@ def test_a_sweep_whose_cells_would_replicate_one_run_is_refused(tmp_path, capsys
     spec.write_text(f"policy: orca\nevaluate: {{episodes: 2}}\ngrid: {grid}\n")
     assert main(["sweep", str(spec), "--out", str(tmp_path / "out"), "-q"]) == 2
     assert message in capsys.readouterr().err and not (tmp_path / "out" / "cells").exists()
+
+
+def test_a_second_sweep_on_the_same_directory_is_refused_while_the_first_runs(tmp_path, capsys):
+    import subprocess
+    import sys
+    import time
+
+    spec = tmp_path / "spec.yaml"
+    spec.write_text("policy: orca\nevaluate: {episodes: 30}\ngrid: {env.scenario.num_humans: [3, 4, 5, 6]}\n")
+    out = tmp_path / "out"
+    first = subprocess.Popen([sys.executable, "-m", "crowdnav", "sweep", str(spec), "--out", str(out), "--workers",
+                              "1", "-q"], stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.time() + 120
+        while not (out / "sweep.pid").exists() and time.time() < deadline and first.poll() is None:
+            time.sleep(0.05)
+        assert (out / "sweep.pid").read_text() == str(first.pid)
+        assert main(["sweep", str(spec), "--out", str(out), "-q"]) == 2
+        assert f"another sweep (pid {first.pid}) is running in {out}" in capsys.readouterr().err
+    finally:
+        assert first.wait(timeout=300) == 0, first.stderr.read()
+    assert not (out / "sweep.pid").exists() and len((out / "results.csv").read_text().splitlines()) == 5
+
+
+def test_a_lock_left_by_a_dead_sweep_is_taken_over(tmp_path):
+    spec = tmp_path / "spec.yaml"
+    spec.write_text("policy: linear\nevaluate: {episodes: 2}\ngrid: {env.scenario.num_humans: [3]}\n")
+    (tmp_path / "out").mkdir()
+    (tmp_path / "out" / "sweep.pid").write_text("999999999")  # no such process
+    assert main(["sweep", str(spec), "--out", str(tmp_path / "out"), "-q"]) == 0
+    assert not (tmp_path / "out" / "sweep.pid").exists()

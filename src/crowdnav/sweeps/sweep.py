@@ -10,8 +10,9 @@ from __future__ import annotations
 import json
 import math
 import os
+from contextlib import contextmanager
 from pathlib import Path
-from typing import Any
+from typing import Any, Iterator
 
 import numpy as np
 import yaml
@@ -55,6 +56,43 @@ def run_sweep(spec: SweepSpec, out: str | Path, workers: int = 1, ray_address: s
         except ValueError as err:
             raise SweepSpecError(f"cell {params}: {err}") from None
     out.mkdir(parents=True, exist_ok=True)
+    with sweep_lock(out):
+        return _run_cells(spec, out, cells, base, workers, ray_address, progress)
+
+
+LOCK_FILE = "sweep.pid"  # the pid of the sweep process working in a sweep directory
+
+
+@contextmanager
+def sweep_lock(out: Path) -> Iterator[None]:
+    """Hold `out` for this process: a second sweep on the same directory (which would redo and
+    delete the first one's cells) is refused while the first runs; a lock left by a process that
+    died is taken over."""
+    lock = out / LOCK_FILE
+    for _ in range(2):
+        try:
+            fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
+        except FileExistsError:
+            try:
+                pid = int(lock.read_text() or 0)
+                os.kill(pid, 0)  # (signal 0: only asks whether the process exists)
+            except (ValueError, ProcessLookupError):
+                lock.unlink(missing_ok=True)  # a stale lock
+                continue
+            except PermissionError:
+                pass
+            raise SweepSpecError(f"another sweep (pid {pid}) is running in {out}: wait for it or pick another --out")
+        with os.fdopen(fd, "w") as f:
+            f.write(str(os.getpid()))
+        break
+    try:
+        yield
+    finally:
+        lock.unlink(missing_ok=True)
+
+
+def _run_cells(spec: SweepSpec, out: Path, cells: list[dict[str, Any]], base: str, workers: int,
+               ray_address: str | None, progress: bool) -> Path:
     spec_file = out / "spec.yaml"
     text = yaml.safe_dump(spec.model_dump(mode="json"), sort_keys=False)
     if spec_file.exists() and spec_file.read_text() != text:
