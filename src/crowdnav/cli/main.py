@@ -228,7 +228,7 @@ def cmd_presets(args: argparse.Namespace) -> int:
 
     for name in preset_names():
         c = load_preset(name)
-        print(f"{name:<18}{c.scenario.type:<18}{c.scenario.num_humans:>3} humans  {c.human_model.type:<13}"
+        print(f"{name:<20}{c.scenario.type:<18}{c.scenario.num_humans:>3} humans  {c.human_model.type:<13}"
               f"robot {'visible' if c.robot.visible else 'invisible'}")
     return 0
 
