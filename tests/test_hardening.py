@@ -127,3 +127,35 @@ def test_a_lock_left_by_a_dead_sweep_is_taken_over(tmp_path):
     (tmp_path / "out" / "sweep.pid").write_text("999999999")  # no such process
     assert main(["sweep", str(spec), "--out", str(tmp_path / "out"), "-q"]) == 0
     assert not (tmp_path / "out" / "sweep.pid").exists()
+
+
+def test_resume_of_a_run_that_is_not_there_is_refused(tmp_path, capsys):
+    assert main(["train", "--policy", "ppo_group", "--preset", "smoke", "--resume", "--out", str(tmp_path / "nope"),
+                 "-q"]) == 2
+    assert "holds no run to continue" in capsys.readouterr().err and not (tmp_path / "nope").exists()
+
+
+@pytest.mark.parametrize("damage, message", [
+    (lambda text: "garbage,header\n" + text.split("\n", 1)[1], "its header is not"),
+    (lambda text: text + "ppo,1,2\n", "has 3 fields"),
+])
+def test_resume_over_a_damaged_metrics_file_is_refused_and_the_file_kept(tmp_path, capsys, damage, message):
+    out = tmp_path / "run"
+    assert main(["train", "--policy", "ppo_group", "--preset", "smoke", "--out", str(out), "-q"]) == 0
+    metrics = out / "metrics.csv"
+    metrics.write_text(damage(metrics.read_text()))
+    before = metrics.read_text()
+    assert main(["train", "--policy", "ppo_group", "--preset", "smoke", "--resume", "--out", str(out), "-q"]) == 2
+    assert message in capsys.readouterr().err and metrics.read_text() == before
+
+
+def test_a_metrics_line_cut_short_by_a_kill_is_logged_again_on_resume(tmp_path):
+    from crowdnav.training.run_log import RunLog
+
+    log = RunLog(tmp_path)
+    for step in (10, 20):
+        log.append({"phase": "rl", "episodes": step, "loss": 0.5})
+    whole = (tmp_path / "metrics.csv").read_text()
+    (tmp_path / "metrics.csv").write_text(whole + "rl,30,0.")  # killed while appending the third row
+    log.keep_until(20)
+    assert (tmp_path / "metrics.csv").read_text() == whole

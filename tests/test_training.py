@@ -173,8 +173,11 @@ def test_killed_at_twenty_random_instants_the_run_ends_as_an_uninterrupted_one(t
     rng = random.Random(0)
     kills = 0
     while kills < 20:
-        proc = subprocess.Popen(command + [str(killed), "--resume"], stdout=subprocess.DEVNULL,
+        resume = ["--resume"] if killed.is_dir() else []  # (--resume needs the run's directory)
+        proc = subprocess.Popen(command + [str(killed), *resume], stdout=subprocess.DEVNULL,
                                 stderr=subprocess.DEVNULL)
+        while not resume and not killed.is_dir() and proc.poll() is None:  # the first one: until it has a run
+            time.sleep(0.05)
         time.sleep(rng.uniform(0.5, 3.0))  # start-up takes about 1.5 s, the whole run about 24 s
         if proc.poll() is not None:  # it finished on its own: a fast machine
             break

@@ -17,6 +17,8 @@ def train_policy(policy: str, preset: str | None, overrides: dict[str, Any], out
     from crowdnav.training.device import resolve_device
 
     resolved = resolve_device(device)
+    if resume and not Path(out).is_dir():
+        raise ValueError(f"--resume: {out} holds no run to continue (leave out --resume to start one there)")
     if policy in PPO_NAMES:
         from crowdnav.training.ppo import load_ppo_config, train_ppo  # Stable-Baselines3 only when asked for
 

@@ -30,14 +30,41 @@ class RunLog:
                                  "pip install 'crowdnav[tensorboard]'") from None
             self.writer = SummaryWriter(str(out / TENSORBOARD_DIR))
 
+    def rows(self) -> tuple[list[dict[str, str]], bool]:
+        """The rows logged so far, and whether the last line was cut short (a run killed while it
+        appended: the line is dropped, its validation is logged again). A ValueError names any
+        other damage (another header, a row of other fields), which an append would bury."""
+        text = self.path.read_text()
+
+        def damaged(why: str) -> ValueError:
+            return ValueError(f"{self.path} is damaged ({why}): repair it or move it away, then resume again "
+                              "(the checkpoint holds the run)")
+
+        cut = bool(text) and not text.endswith("\n")
+        if cut:
+            text = text[: text.rfind("\n") + 1]
+        reader = csv.reader(io.StringIO(text))
+        if next(reader, None) != self.fields:
+            raise damaged(f"its header is not {','.join(self.fields)}")
+        rows = []
+        for line, cells in enumerate(reader, start=2):
+            if len(cells) != len(self.fields):
+                raise damaged(f"line {line} has {len(cells)} fields, not {len(self.fields)}")
+            row = dict(zip(self.fields, cells))
+            try:
+                float(row[self.step_field])
+            except ValueError:
+                raise damaged(f"line {line}: {self.step_field} {row[self.step_field]!r} is not a number") from None
+            rows.append(row)
+        return rows, cut
+
     def keep_until(self, step: int) -> None:
         """Drop the rows logged after `step` (episodes or env steps), e.g. those a resumed run replays."""
         if not self.path.exists():
             return
-        with self.path.open(newline="") as f:
-            rows = list(csv.DictReader(f))
-        kept = [row for row in rows if row.get(self.step_field, "") != "" and float(row[self.step_field]) <= step]
-        if len(kept) == len(rows):
+        rows, cut = self.rows()
+        kept = [row for row in rows if float(row[self.step_field]) <= step]
+        if len(kept) == len(rows) and not cut:
             return
         buffer = io.StringIO()
         writer = csv.DictWriter(buffer, fieldnames=self.fields)
