@@ -159,3 +159,17 @@ def test_a_metrics_line_cut_short_by_a_kill_is_logged_again_on_resume(tmp_path):
     (tmp_path / "metrics.csv").write_text(whole + "rl,30,0.")  # killed while appending the third row
     log.keep_until(20)
     assert (tmp_path / "metrics.csv").read_text() == whole
+
+
+def test_a_record_holding_nan_is_refused_by_view_and_render(tmp_path, capsys):
+    run = tmp_path / "run"
+    assert main(["evaluate", "--policy", "linear", "--episodes", "1", "-q", "--out", str(run)]) == 0
+    path = run / "episodes" / "episode_100.npz"
+    with np.load(path) as data:
+        arrays = {k: data[k] for k in data.files}
+    arrays["human_position"][3, 0, 1] = np.nan
+    np.savez(path, **arrays)
+    assert main(["view", str(run)]) == 2
+    assert "human_position holds NaN or inf" in capsys.readouterr().err and not (run / "viewer.html").exists()
+    assert main(["render", str(path), "--format", "png"]) == 2
+    assert "human_position holds NaN or inf" in capsys.readouterr().err

@@ -72,6 +72,11 @@ def save_record(record: EpisodeRecord, path: str | Path) -> None:
     write_npz_atomic(path, record.to_arrays())
 
 
+# Fields that are finite in every record the simulator writes (min_gap is +inf without humans).
+FINITE_FIELDS = ("robot_position", "robot_velocity", "robot_heading", "robot_goal", "robot_radius", "human_position",
+                 "human_velocity", "human_radius", "walls", "reward")
+
+
 def load_record(path: str | Path) -> EpisodeRecord:
     """Read a record written by `save_record`; raises ValueError naming what is missing."""
     path = Path(path)
@@ -83,6 +88,10 @@ def load_record(path: str | Path) -> EpisodeRecord:
         missing = [f for f in EpisodeRecord.__dataclass_fields__ if f not in data.files and f not in OPTIONAL_FIELDS]
         if missing:
             raise ValueError(f"{path} is not an episode record: missing {missing}")
+        for name in FINITE_FIELDS:  # (the simulator never writes NaN or inf there; a viewer would draw garbage)
+            values = data[name]
+            if values.dtype.kind == "f" and not np.isfinite(values).all():
+                raise ValueError(f"{path}: {name} holds NaN or inf, which no episode has: the record is damaged")
         return EpisodeRecord(
             seed=int(data["seed"]), time_step=float(data["time_step"]),
             outcome=str(data["outcome"]),
