@@ -49,3 +49,13 @@ def robot_fields(obs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     """Named columns of the batched robot observation."""
     r = obs["robot"]
     return {name: r[:, column] for name, column in ROBOT._asdict().items()}
+
+
+def alone_to_goal(obs: dict[str, np.ndarray], actions: np.ndarray) -> np.ndarray:
+    """`actions`, except where nobody is observed: there straight to the goal. The learned
+    policies never met an empty world in training, and their attention over no one says nothing."""
+    alone = nobody_observed(obs)
+    if alone.any():
+        actions = actions.copy()
+        actions[alone] = toward_goal(obs["robot"][alone])
+    return actions

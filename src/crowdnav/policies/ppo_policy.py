@@ -13,9 +13,9 @@ from stable_baselines3.common.preprocessing import preprocess_obs
 
 from crowdnav.envs.actions import holonomic_lattice
 from crowdnav.envs.rollout import Decision
+from crowdnav.policies.base import alone_to_goal
 from crowdnav.policies.model_files import MODEL_FILE, ModelFileError, read_model_file
 from crowdnav.policies.networks.attention_extractor import AttentionExtractor
-from crowdnav.policies.value_planner import alone_to_goal
 
 PPO_POLICIES = {"ppo": "humans", "ppo_group": "groups"}  # policy -> the observation it reads
 

@@ -1,4 +1,4 @@
-"""How a lookahead planner predicts the humans one step ahead (DESIGN.md §4, TransitionModel).
+"""How a lookahead planner predicts the humans one step ahead (a TransitionModel).
 
 Humans choose their velocities from the state at the start of a step, before the robot's action
 is applied, so their next state is the same for every candidate action: one prediction per env

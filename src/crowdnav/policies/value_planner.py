@@ -19,7 +19,7 @@ from torch import nn
 from crowdnav.envs.actions import holonomic_lattice
 from crowdnav.envs.observation import HUMAN, ROBOT
 from crowdnav.envs.rollout import Decision
-from crowdnav.policies.base import nobody_observed, robot_fields, toward_goal
+from crowdnav.policies.base import alone_to_goal, robot_fields
 from crowdnav.policies.features import joint_features
 from crowdnav.policies.transition import TransitionModel, TransitionName, make_transition
 from crowdnav.sim.rewards import RewardFn
@@ -130,12 +130,3 @@ class ValuePlanner:
         actions = alone_to_goal(obs, self.actions[chosen])
         return actions, Decision(look.scores[np.arange(len(chosen)), chosen], look.attention)
 
-
-def alone_to_goal(obs: dict[str, np.ndarray], actions: np.ndarray) -> np.ndarray:
-    """`actions`, except where nobody is observed: there straight to the goal. The value networks
-    never met an empty world in training, and their attention over no one says nothing."""
-    alone = nobody_observed(obs)
-    if alone.any():
-        actions = actions.copy()
-        actions[alone] = toward_goal(obs["robot"][alone])
-    return actions

@@ -253,37 +253,31 @@ class RunCallback(BaseCallback):
         self.bar.close()
 
 
-def on_cpu(value: Any) -> Any:
-    """Tensors (in nested dicts and lists, as state dicts hold them) moved to the CPU, so that a
-    model or checkpoint trained on a GPU loads anywhere."""
-    if isinstance(value, torch.Tensor):
-        return value.cpu()
+def _nested(value: Any, leaf: type, change: Callable[[Any], Any]) -> Any:
+    """`value` with `change` applied to each `leaf` inside its nested dicts and lists (as state
+    dicts and checkpoints hold them)."""
+    if isinstance(value, leaf):
+        return change(value)
     if isinstance(value, dict):
-        return {k: on_cpu(v) for k, v in value.items()}
+        return {k: _nested(v, leaf, change) for k, v in value.items()}
     if isinstance(value, list):
-        return [on_cpu(v) for v in value]
+        return [_nested(v, leaf, change) for v in value]
     return value
+
+
+def on_cpu(value: Any) -> Any:
+    """Tensors moved to the CPU, so that a model or checkpoint trained on a GPU loads anywhere."""
+    return _nested(value, torch.Tensor, lambda t: t.cpu())
 
 
 def _tensors(value: Any) -> Any:
-    """Arrays as tensors, recursively, so that torch's weights_only loader reads them back."""
-    if isinstance(value, np.ndarray):
-        return torch.from_numpy(value.astype(np.int64) if value.dtype == np.uint32 else value.copy())
-    if isinstance(value, dict):
-        return {k: _tensors(v) for k, v in value.items()}
-    if isinstance(value, list):
-        return [_tensors(v) for v in value]
-    return value
+    """Arrays as tensors, so that torch's weights_only loader reads them back."""
+    return _nested(value, np.ndarray,
+                   lambda a: torch.from_numpy(a.astype(np.int64) if a.dtype == np.uint32 else a.copy()))
 
 
 def _arrays(value: Any) -> Any:
-    if isinstance(value, torch.Tensor):
-        return value.numpy()
-    if isinstance(value, dict):
-        return {k: _arrays(v) for k, v in value.items()}
-    if isinstance(value, list):
-        return [_arrays(v) for v in value]
-    return value
+    return _nested(value, torch.Tensor, lambda t: t.numpy())
 
 
 def checkpoint_state(model: PPO, venv: SB3VecEnv, state: RunState) -> dict[str, Any]:
