@@ -29,7 +29,7 @@ import crowdnav
 from crowdnav.atomic_files import write_text_atomic
 from crowdnav.envs.rollout import run_episodes
 from crowdnav.envs.sb3 import SB3VecEnv
-from crowdnav.policies.model_files import MODEL_FILE, save_atomic
+from crowdnav.policies.model_files import MODEL_FILE, ModelFileError, pretrained_path, read_model_file, save_atomic
 from crowdnav.policies.networks.attention_extractor import AttentionExtractor
 from crowdnav.policies.ppo_policy import PPO_POLICIES, PPORobot
 from crowdnav.presets import ConfigError, apply_overrides, load_preset
@@ -91,6 +91,9 @@ class PPOConfig(BaseModel):
     val_episodes: PositiveInt = 100
     curriculum: list[CurriculumStage] = []
     torch_threads: PositiveInt = 1  # 2 threads on a loaded 2-core machine are far slower than 1
+    # Start from trained weights instead of random ones: a model file or training directory of the
+    # same policy, or "pretrained" for the shipped model (fine-tuning, e.g. to other crowd sizes).
+    init_model: str | None = None
 
     @property
     def observation(self) -> str:
@@ -118,6 +121,10 @@ PPO_PRESETS: dict[str, dict[str, Any]] = {
     "density": {"env_preset": "group_strict_ladder", "num_envs": 128, "n_steps": 128, "batch_size": 4096,
                 "total_steps": 5_000_000, "learning_rate_final": 3e-5, "val_every_steps": 250_000,
                 "val_episodes": 240},
+    # The shipped model (trained at 10 humans) fine-tuned across crowd sizes at a lower rate.
+    "density_finetune": {"env_preset": "group_strict_ladder", "init_model": "pretrained", "num_envs": 128,
+                         "n_steps": 128, "batch_size": 4096, "total_steps": 3_000_000, "learning_rate": 1e-4,
+                         "learning_rate_final": 1e-5, "val_every_steps": 250_000, "val_episodes": 240},
     "smoke": {"num_envs": 8, "total_steps": 2048, "n_steps": 64, "batch_size": 256, "n_epochs": 2,
               "val_every_steps": 1024, "val_episodes": 10},
 }
@@ -340,6 +347,19 @@ def new_model(config: PPOConfig, venv: SB3VecEnv, device: str = "cpu") -> PPO:
                               "features_extractor_kwargs": {"entities": config.observation}})
 
 
+def load_initial_weights(model: PPO, config: PPOConfig) -> None:
+    """The weights of `config.init_model` in `model`'s policy (the attention pools any number of
+    humans, so a model trained with fewer observed slots fits)."""
+    name = config.init_model
+    path = pretrained_path(config.policy) if name == "pretrained" else Path(name)
+    data = read_model_file(path / MODEL_FILE if path.is_dir() else path, config.policy)
+    try:
+        model.policy.load_state_dict(data["state_dict"])
+    except RuntimeError as err:
+        raise ModelFileError(f"{path}: its weights do not fit this {config.policy} run (net_arch "
+                             f"{config.net_arch}, {config.action_type} actions): {err}") from None
+
+
 def train_ppo(config: PPOConfig, out_dir: str | Path, resume: bool = False, progress: bool = True,
               tensorboard: bool = False, stop_after: int | None = None, device: str = "cpu") -> Path:
     """Train a PPO robot into `out_dir` (model.pt best on validation, checkpoint.pt and its readable
@@ -370,6 +390,8 @@ def train_ppo(config: PPOConfig, out_dir: str | Path, resume: bool = False, prog
         state = RunState()
         venv = make_venv(config, 0)
         model = new_model(config, venv, device)
+        if config.init_model is not None:
+            load_initial_weights(model, config)
         write_text_atomic(out / "train_config.yaml", yaml.safe_dump(
             {"crowdnav_version": crowdnav.__version__, "ppo_config": config.model_dump(mode="json"),
              "target_setting": config.target_setting().model_dump(mode="json")}, sort_keys=False))
