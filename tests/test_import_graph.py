@@ -1,5 +1,5 @@
 """The package's import graph, every import counted (also those inside functions): no cycles, and
-the layers import one way only (sim -> envs -> policies -> training -> evaluation -> viz -> cli)."""
+the layers import one way only (data -> sim -> envs -> policies -> training -> evaluation -> viz -> cli)."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from pathlib import Path
 import crowdnav
 
 PACKAGE = Path(crowdnav.__file__).parent
-LAYERS = ["sim", "envs", "policies", "training", "evaluation", "viz", "cli"]  # a layer imports only those before it
+LAYERS = ["data", "sim", "envs", "policies", "training", "evaluation", "viz", "cli"]  # a layer imports only those before it
 
 
 def module_name(path: Path) -> str:

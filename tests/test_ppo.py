@@ -199,3 +199,20 @@ def test_the_group_policy_records_each_groups_attention_on_its_members():
                 per_entry.setdefault(key, set()).add(float(weights[human]))
             assert all(len(w) == 1 for w in per_entry.values())  # a group's members share its weight
             np.testing.assert_allclose(sum(w.pop() for w in per_entry.values()), 1.0, rtol=1e-5)
+
+
+def test_a_run_starts_from_the_weights_it_is_given(tmp_path):
+    from crowdnav.policies.model_files import ModelFileError, pretrained_path, read_model_file
+    from crowdnav.training.ppo import load_initial_weights, make_venv, new_model
+
+    config = load_ppo_config("smoke", "ppo_group", {"init_model": "pretrained", "env_preset": "group_strict_ladder"})
+    model = new_model(config, make_venv(config, 0))
+    load_initial_weights(model, config)
+    shipped = read_model_file(pretrained_path("ppo_group"))["state_dict"]
+    for name, tensor in model.policy.state_dict().items():  # 50 observed slots take the 10-slot model's weights
+        assert torch.equal(tensor, shipped[name]), name
+    wider = load_ppo_config("smoke", "ppo_group", {"init_model": "pretrained", "net_arch": [32]})
+    with pytest.raises(ModelFileError, match="do not fit"):
+        load_initial_weights(new_model(wider, make_venv(wider, 0)), wider)
+    with pytest.raises(ModelFileError, match="no model"):
+        train_ppo(load_ppo_config("smoke", "ppo_group", {"init_model": str(tmp_path / "none.pt")}), tmp_path / "run")

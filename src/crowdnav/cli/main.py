@@ -52,6 +52,12 @@ def set_torch_threads(args: argparse.Namespace) -> None:
         torch.set_num_threads(args.threads or 1)
 
 
+def crowd_of(scenario: object) -> str:
+    """Who a scenario's episodes hold: a number of humans, or a recorded scene's name."""
+    humans = getattr(scenario, "num_humans", None)
+    return f"{humans:>3} humans" if humans is not None else f"scene {getattr(scenario, 'scene', '?')}"
+
+
 def cmd_evaluate(args: argparse.Namespace) -> int:
     from crowdnav.evaluation.artifacts import check_output_dir
     from crowdnav.evaluation.evaluate import evaluate, split_seeds, write_evaluation
@@ -79,7 +85,7 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     except ValueError as err:  # also a crowd that does not fit its scenario
         return _fail(str(err))
     visibility = "visible" if config.robot.visible else "invisible"
-    title = (f"{args.policy} on {args.preset} ({config.scenario.type}, {config.scenario.num_humans} humans, "
+    title = (f"{args.policy} on {args.preset} ({config.scenario.type}, {crowd_of(config.scenario)}, "
              f"{visibility} robot), {args.split} split")
     print(format_table(result.summary, title))
     if args.out:
@@ -228,7 +234,7 @@ def cmd_presets(args: argparse.Namespace) -> int:
 
     for name in preset_names():
         c = load_preset(name)
-        print(f"{name:<20}{c.scenario.type:<18}{c.scenario.num_humans:>3} humans  {c.human_model.type:<13}"
+        print(f"{name:<20}{c.scenario.type:<18}{crowd_of(c.scenario):<12}{c.human_model.type:<13}"
               f"robot {'visible' if c.robot.visible else 'invisible'}")
     return 0
 

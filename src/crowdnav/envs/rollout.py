@@ -79,7 +79,8 @@ def run_batch(env: CrowdNavVectorEnv, policy: Actor, seeds: Sequence[int], max_s
     end_step = np.full(num_envs, max_steps)
     final = np.full(num_envs, TIMEOUT, dtype=np.int8)
     robot_pos, robot_vel, robot_heading = [s.robot_position.copy()], [s.robot_velocity.copy()], [s.robot_heading.copy()]
-    human_pos, human_vel = [s.human_position.copy()], [s.human_velocity.copy()]
+    human_pos, human_vel, present = [s.human_position.copy()], [s.human_velocity.copy()], [s.human_active.copy()]
+    tracked = s.human_track.shape[2] > 0  # humans enter and leave: the records say who is there
     rewards, gaps, outcomes, values, attention = [], [], [], [], []
     for step in range(max_steps):
         if not running.any():
@@ -95,6 +96,7 @@ def run_batch(env: CrowdNavVectorEnv, policy: Actor, seeds: Sequence[int], max_s
         robot_heading.append(s.robot_heading.copy())
         human_pos.append(s.human_position.copy())
         human_vel.append(s.human_velocity.copy())
+        present.append(s.human_active.copy())
         rewards.append(reward)
         gaps.append(result.min_gap)
         outcomes.append(result.outcome)
@@ -104,14 +106,15 @@ def run_batch(env: CrowdNavVectorEnv, policy: Actor, seeds: Sequence[int], max_s
         running &= ~done
     records = []
     robot_pos, robot_vel, robot_heading = np.array(robot_pos), np.array(robot_vel), np.array(robot_heading)
-    human_pos, human_vel = np.array(human_pos), np.array(human_vel)
+    human_pos, human_vel, present = np.array(human_pos), np.array(human_vel), np.array(present)
     rewards = np.array(rewards, dtype=np.float64).reshape(-1, num_envs)  # (T, E), also for T = 0
     gaps = np.array(gaps, dtype=np.float64).reshape(-1, num_envs)
     outcomes = np.array(outcomes, dtype=np.int8).reshape(-1, num_envs)
     values = np.array(values, dtype=np.float32) if values else None  # (T, E)
     attention = np.array(attention, dtype=np.float32) if attention and attention[0] is not None else None  # (T, E, N)
     for env_id, seed in enumerate(seeds):
-        t, active = int(end_step[env_id]), s.human_active[env_id]
+        t = int(end_step[env_id])
+        active = present[: t + 1, env_id].any(axis=0) if tracked else s.human_active[env_id]
         records.append(EpisodeRecord(
             seed=int(seed), time_step=env.sim.time_step, outcome=outcome_kind(int(final[env_id])).name,
             robot_position=robot_pos[: t + 1, env_id], robot_velocity=robot_vel[: t + 1, env_id],
@@ -124,6 +127,7 @@ def run_batch(env: CrowdNavVectorEnv, policy: Actor, seeds: Sequence[int], max_s
             reward=rewards[:t, env_id], min_gap=gaps[:t, env_id], step_outcome=outcomes[:t, env_id],
             value=None if values is None else values[:t, env_id],
             attention=None if attention is None else attention[:t, env_id][:, active],
+            human_present=present[: t + 1, env_id][:, active] if tracked else None,
         ))
     return records
 

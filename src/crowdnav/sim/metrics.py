@@ -51,7 +51,7 @@ def step_group_gaps(record: EpisodeRecord) -> np.ndarray:
     out = np.empty((t, max_groups(n)))
     group_gaps(np.ascontiguousarray(record.robot_position[1 : t + 1]), np.full(t, record.robot_radius), humans,
                np.broadcast_to(record.human_radius, (t, n)), np.broadcast_to(record.human_group, (t, n)),
-               np.ones((t, n), dtype=bool), out)
+               np.ascontiguousarray(record.present()[:t]), out)
     return out
 
 
@@ -63,6 +63,7 @@ def episode_metrics(record: EpisodeRecord, gamma: float, discomfort_dist: float)
     path = np.linalg.norm(np.diff(record.robot_position, axis=0), axis=1).sum()
     inside = step_group_gaps(record) < 0  # (T, G)
     speeds = np.hypot(*np.moveaxis(record.human_velocity[1:], -1, 0))  # velocities taken in the T steps
+    speeds = speeds[record.present()[1:]]  # (of those in the scene)
     return EpisodeMetrics(
         outcome=record.outcome,
         time=record.duration,

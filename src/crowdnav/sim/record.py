@@ -17,7 +17,9 @@ class EpisodeRecord:
     Shapes: robot_position, robot_velocity (T+1, 2); robot_heading (T+1,); human_position, human_velocity (T+1, N, 2);
     reward, min_gap, step_outcome (T,); human_radius, human_group (N,); walls (W, 4).
     What the policy reported of its decisions, when the run recorded it (`Decision`): attention
-    (T, N) over the humans before each step, and value (T,) of each chosen action.
+    (T, N) over the humans before each step, and value (T,) of each chosen action. Where humans
+    enter and leave (recorded tracks), human_present (T+1, N) says who is in the scene at each
+    step; None: everyone, always.
     """
 
     seed: int
@@ -39,6 +41,13 @@ class EpisodeRecord:
     step_outcome: np.ndarray
     attention: np.ndarray | None = None
     value: np.ndarray | None = None
+    human_present: np.ndarray | None = None
+
+    def present(self) -> np.ndarray:
+        """(T+1, N) who is in the scene at each step."""
+        if self.human_present is not None:
+            return self.human_present
+        return np.ones(self.human_position.shape[:2], dtype=bool)
 
     @property
     def steps(self) -> int:
@@ -59,11 +68,12 @@ class EpisodeRecord:
             "human_position": self.human_position, "human_velocity": self.human_velocity,
             "human_radius": self.human_radius, "human_group": self.human_group, "walls": self.walls,
             "reward": self.reward, "min_gap": self.min_gap, "step_outcome": self.step_outcome,
-            **{k: v for k, v in (("attention", self.attention), ("value", self.value)) if v is not None},
+            **{k: v for k, v in (("attention", self.attention), ("value", self.value),
+                                 ("human_present", self.human_present)) if v is not None},
         }
 
 
-OPTIONAL_FIELDS = ("attention", "value")
+OPTIONAL_FIELDS = ("attention", "value", "human_present")
 
 
 def save_record(record: EpisodeRecord, path: str | Path) -> None:

@@ -28,6 +28,7 @@ from crowdnav.sim.outcome import episode_end
 from crowdnav.sim.rewards import REWARDS, RewardFn
 from crowdnav.sim.scenarios import Scenario, make_scenario
 from crowdnav.sim.scenarios.base import sample_episode
+from crowdnav.sim.splits import split_of
 from crowdnav.sim.state import (
     WorldState,
     empty_state,
@@ -37,6 +38,7 @@ from crowdnav.sim.state import (
 )
 from crowdnav.sim.step_context import StepContext, step_context
 from crowdnav.sim.termination import TERMINATIONS, Termination
+from crowdnav.sim.tracks import follow_tracks
 
 NONFINITE_ACTION = "robot action contains NaN or inf"
 
@@ -108,7 +110,10 @@ class CrowdSimulator:
         self.time_step = config.time_step
         if max_humans is not None and max_humans < self.scenario.max_humans:
             raise ValueError(f"max_humans={max_humans} is below the scenario's {self.scenario.max_humans} humans")
-        self.state: WorldState = empty_state(num_envs, max_humans or self.scenario.max_humans, self.scenario.max_walls)
+        track_duration = getattr(self.scenario, "track_duration", 0.0)  # (Scenario's optional attribute)
+        track_points = int(np.floor(track_duration / self.time_step + 1e-9)) + 1 if track_duration else 0
+        self.state: WorldState = empty_state(num_envs, max_humans or self.scenario.max_humans, self.scenario.max_walls,
+                                             track_points)
         self.rngs = [np.random.default_rng(0) for _ in range(num_envs)]
         self._planned = np.zeros_like(self.state.human_velocity)  # humans' velocities for the next step
         self._stale = np.ones(num_envs, dtype=bool)  # envs whose _planned is out of date
@@ -128,12 +133,15 @@ class CrowdSimulator:
         else:
             for env, seed in zip(env_ids, seeds):
                 self.rngs[env] = np.random.default_rng(seed)
-                start = sample_episode(self.scenario, self.rngs[env])
+                start = sample_episode(self.scenario, self.rngs[env], split_of(self.config.splits, seed))
                 if start.walls.size and env not in walled:
                     walled.append(env)
-                load_episode(self.state, env, start, self.config.robot.visible)
+                load_episode(self.state, env, start, self.config.robot.visible, self.time_step)
         if walled:
             rebuild_obstacles(self.state, walled)
+        reset = np.zeros(self.num_envs, dtype=bool)
+        reset[env_ids] = True
+        self.follow_tracks(reset)
         self._stale[env_ids] = True
 
     def forget_planned(self) -> None:
@@ -177,6 +185,7 @@ class CrowdSimulator:
         move_agents(s.human_position, s.human_velocity, s.robot_position, s.robot_velocity, s.robot_heading, s.time,
                     human_velocity, robot_velocity, robot_heading, running, self.time_step)
         self._stale |= running  # (the planned velocities of the envs that did not run stay valid)
+        self.follow_tracks(running)
         self.regoal(running)
         return StepResult(reward, outcome, *episode_end(outcome), ctx.min_gap, terms)
 
@@ -186,6 +195,14 @@ class CrowdSimulator:
         return step_context(dt, s.robot_position, robot_velocity, s.robot_radius, s.robot_goal, s.human_position,
                             s.human_velocity, s.human_radius, s.human_active, s.human_group, s.time + dt,
                             self.config.time_limit)
+
+    def follow_tracks(self, envs: np.ndarray) -> None:
+        """Humans on recorded tracks enter and leave the `envs` (E,) as `crowdnav.sim.tracks` says."""
+        s = self.state
+        if not s.human_track.shape[2]:
+            return
+        follow_tracks(s.human_track, s.human_position, s.human_velocity, s.human_goal, s.human_radius, s.human_active,
+                      s.time, envs, self.time_step)
 
     def regoal(self, running: np.ndarray) -> None:
         """After a step of the `running` envs (E,): where the config has humans take new goals

@@ -30,5 +30,12 @@ def case_seed(splits: SplitConfig, split: str, case: int) -> int:
     return split_start(splits, split) + case
 
 
+def split_of(splits: SplitConfig, seed: int) -> str:
+    """The split a seed belongs to."""
+    if seed < splits.val:
+        return "val"
+    return "test" if seed < splits.val + splits.test else "train"
+
+
 def random_train_seed(rng: np.random.Generator, splits: SplitConfig) -> int:
     return split_start(splits, "train") + int(rng.integers(0, TRAIN_SPAN))

@@ -7,6 +7,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from crowdnav.sim.obstacles import ObstacleArrays, build_obstacles
+from crowdnav.sim.tracks import resample_track
 
 
 @dataclass(frozen=True)
@@ -15,6 +16,8 @@ class EpisodeStart:
 
     Shapes: human_position, human_goal, human_velocity (N, 2); human_radius, human_v_pref,
     human_group (N,); robot_* are (2,) vectors or floats; walls (W, 4) segments [x1, y1, x2, y2].
+    Humans on recorded tracks (`crowdnav.sim.tracks`) have human_track (N, K, 2), a position every
+    track_step seconds from the episode's start, NaN while the person is not in the scene.
     """
 
     human_position: np.ndarray
@@ -29,6 +32,8 @@ class EpisodeStart:
     robot_v_pref: float
     robot_heading: float
     walls: np.ndarray
+    human_track: np.ndarray | None = None
+    track_step: float = 0.0
 
     @property
     def num_humans(self) -> int:
@@ -57,6 +62,7 @@ class WorldState:
     wall_active: np.ndarray  # (E, W) bool
     obstacles: ObstacleArrays  # RVO2 vertices of the walls, rebuilt when walls change
     time: np.ndarray  # (E,) seconds since the episode began
+    human_track: np.ndarray  # (E, N, K, 2) tracked positions at each step, NaN off track; K = 0 without tracks
 
     @property
     def num_envs(self) -> int:
@@ -74,8 +80,9 @@ class WorldState:
         return WorldState(**values)
 
 
-def empty_state(num_envs: int, max_humans: int, max_walls: int) -> WorldState:
-    """A state of E envs with no humans, no walls and the robot at the origin."""
+def empty_state(num_envs: int, max_humans: int, max_walls: int, track_points: int = 0) -> WorldState:
+    """A state of E envs with no humans, no walls and the robot at the origin (and room for
+    `track_points` steps of recorded tracks)."""
     e, n, w = num_envs, max_humans, max_walls
     return WorldState(
         human_position=np.zeros((e, n, 2)),
@@ -96,6 +103,7 @@ def empty_state(num_envs: int, max_humans: int, max_walls: int) -> WorldState:
         wall_active=np.zeros((e, w), dtype=bool),
         obstacles=build_obstacles(np.zeros((e, 0, 4))),
         time=np.zeros(e),
+        human_track=np.full((e, n, track_points, 2), np.nan),
     )
 
 
@@ -127,6 +135,7 @@ def load_episodes(state: WorldState, envs: np.ndarray, starts: EpisodeStarts, ro
         raise ValueError(f"episode has {n} humans but the state holds at most {state.max_humans}")
     for name in ("human_active", "human_position", "human_goal", "human_velocity", "walls", "wall_active"):
         getattr(state, name)[envs] = 0
+    state.human_track[envs] = np.nan
     state.human_active[envs, :n] = True if starts.human_count is None else np.arange(n) < starts.human_count[:, None]
     state.human_position[envs, :n] = starts.human_position
     state.human_goal[envs, :n] = starts.human_goal
@@ -151,8 +160,9 @@ def _load_robot(state: WorldState, envs: int | np.ndarray, start: EpisodeStart |
     state.time[envs] = 0.0
 
 
-def load_episode(state: WorldState, env: int, start: EpisodeStart, robot_visible: bool) -> None:
-    """Write one episode's initial state into env `env` of `state` (obstacles not rebuilt)."""
+def load_episode(state: WorldState, env: int, start: EpisodeStart, robot_visible: bool, time_step: float) -> None:
+    """Write one episode's initial state into env `env` of `state` (obstacles not rebuilt; tracks
+    resampled to `time_step`)."""
     n, w = start.num_humans, start.walls.shape[0]
     if n > state.max_humans:
         raise ValueError(f"episode has {n} humans but the state holds at most {state.max_humans}")
@@ -175,6 +185,13 @@ def load_episode(state: WorldState, env: int, start: EpisodeStart, robot_visible
     state.walls[env, :w] = start.walls
     state.wall_active[env] = False
     state.wall_active[env, :w] = True
+    state.human_track[env] = np.nan
+    if start.human_track is not None:
+        if not state.human_track.shape[2]:
+            raise ValueError("the episode has recorded tracks but the state keeps none (its scenario has no track_points)")
+        state.human_track[env, :n] = resample_track(start.human_track, start.track_step, time_step,
+                                                    state.human_track.shape[2])
+        state.human_active[env, :n] = np.isfinite(state.human_track[env, :n, 0, 0])  # the others enter later
 
 
 def rebuild_obstacles(state: WorldState, envs: list[int] | None = None) -> None:

@@ -69,9 +69,12 @@ def animate(record: EpisodeRecord, path: str | Path, fps: float | None = None,
 
     def draw(t: int):
         k = min(t, last)  # the last frame shows the end state, annotated by the last decision
+        present = record.present()[t]
         for i, disc in enumerate(humans):
             disc.center = record.human_position[t, i]
             labels[i].set_position(record.human_position[t, i])
+            disc.set_visible(bool(present[i]))
+            labels[i].set_visible(bool(present[i]))
             if attention is not None and last >= 0:
                 labels[i].set_text(f"{attention[k, i]:.2f}")
                 disc.set_alpha(0.3 + 0.7 * attention[k, i] / max(attention[k].max(), 1e-9))

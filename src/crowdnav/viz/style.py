@@ -31,7 +31,7 @@ def human_colors(record: EpisodeRecord) -> list:
 def scene_bounds(record: EpisodeRecord, margin: float = 1.0) -> tuple[float, float, float, float]:
     points = [record.robot_position, record.robot_goal[None]]
     if record.human_position.size:
-        points.append(record.human_position.reshape(-1, 2))
+        points.append(record.human_position[record.present()])
     if record.walls.size:
         points.append(record.walls.reshape(-1, 2))
     xy = np.concatenate(points)
@@ -58,11 +58,17 @@ def group_spaces(ax, record: EpisodeRecord, frame: int, alpha: float = 0.15) -> 
     colors = human_colors(record)
     patches = []
     for members in group_members(record.human_group):
-        outline = hull_outline(record.human_position[frame, members], record.human_radius[members])
-        patches.append(ax.add_patch(Polygon(outline, closed=True, color=colors[members[0]], alpha=alpha, linewidth=0)))
+        patch = ax.add_patch(Polygon(np.zeros((3, 2)), closed=True, color=colors[members[0]], alpha=alpha, linewidth=0))
+        patches.append(patch)
+    move_group_spaces(patches, record, frame)
     return patches
 
 
 def move_group_spaces(patches: list[Polygon], record: EpisodeRecord, frame: int) -> None:
+    """Each group's space at `frame`, over the members then in the scene (none: hidden)."""
+    present = record.present()[frame]
     for patch, members in zip(patches, group_members(record.human_group)):
-        patch.set_xy(hull_outline(record.human_position[frame, members], record.human_radius[members]))
+        members = members[present[members]]
+        patch.set_visible(len(members) >= 2)
+        if len(members) >= 2:
+            patch.set_xy(hull_outline(record.human_position[frame, members], record.human_radius[members]))

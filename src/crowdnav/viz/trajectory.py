@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle
@@ -23,12 +24,15 @@ def plot_trajectories(record: EpisodeRecord, path: str | Path, stamp_every: floa
     stamps = range(0, record.robot_position.shape[0], every)
     for t in stamps:  # the walking groups' spaces at the stamped times
         group_spaces(ax, record, t, alpha=0.08)
+    present = record.present()
     for i, color in enumerate(human_colors(record)):
-        track = record.human_position[:, i]
+        track = np.where(present[:, i, None], record.human_position[:, i], np.nan)  # (a gap where they are away)
         ax.plot(track[:, 0], track[:, 1], color=color, linewidth=1, alpha=0.8)
         for t in stamps:
-            ax.add_patch(Circle(track[t], record.human_radius[i], fill=False, color=color, alpha=0.6))
-        ax.add_patch(Circle(track[-1], record.human_radius[i], color=color, alpha=0.8))
+            if present[t, i]:
+                ax.add_patch(Circle(track[t], record.human_radius[i], fill=False, color=color, alpha=0.6))
+        last = np.flatnonzero(present[:, i])[-1]
+        ax.add_patch(Circle(track[last], record.human_radius[i], color=color, alpha=0.8 if last == len(track) - 1 else 0.3))
     robot = record.robot_position
     ax.plot(robot[:, 0], robot[:, 1], color=ROBOT_COLOR, linewidth=2, label="robot")
     for t in stamps:

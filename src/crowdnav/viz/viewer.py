@@ -41,6 +41,7 @@ def encode_episode(metrics: dict[str, Any], record: EpisodeRecord) -> dict[str, 
         "walls": np.round(record.walls, 3).tolist(),
         "attention": None if record.attention is None else _b64(np.round(np.clip(record.attention, 0, 1) * 255), "u1"),
         "value": None if record.value is None else _b64(record.value, "f4"),
+        "present": None if record.human_present is None else _b64(record.human_present, "u1"),  # (T+1, N)
     }
 
 

@@ -10,7 +10,9 @@ from crowdnav.sim.humans.linear import (
            StaticHumans,
 )
 from crowdnav.sim.humans.orca import ORCAConfig, ORCAHumans, ORCAParams, orca_params
+from crowdnav.sim.humans.replay import ReplayConfig, ReplayHumans
 from crowdnav.sim.humans.social_force import SocialForceConfig, SocialForceHumans
 
 __all__ = ["HUMAN_MODELS", "HumanModel", "ORCAConfig", "ORCAHumans", "ORCAParams", "orca_params", "SocialForceConfig",
-           "SocialForceHumans", "LinearConfig", "LinearHumans", "StaticConfig", "StaticHumans"]
+           "SocialForceHumans", "LinearConfig", "LinearHumans", "StaticConfig", "StaticHumans",
+           "ReplayConfig", "ReplayHumans"]

@@ -13,6 +13,7 @@ from crowdnav.sim.scenarios.corridor import Corridor, CorridorConfig
 from crowdnav.sim.scenarios.crowd_sizes import CrowdSizes, CrowdSizesConfig
 from crowdnav.sim.scenarios.group_crossing import GroupCrossing, GroupCrossingConfig
 from crowdnav.sim.scenarios.mixed import Mixed, MixedConfig
+from crowdnav.sim.scenarios.recorded import Recorded, RecordedConfig
 from crowdnav.sim.scenarios.square_crossing import SquareCrossing, SquareCrossingConfig
 
 
@@ -22,4 +23,4 @@ def make_scenario(config: ComponentConfig, robot: RobotConfig) -> Scenario:
 
 __all__ = ["Scenario", "SCENARIOS", "CrowdConfig", "make_scenario", "CircleCrossing", "CircleCrossingConfig",
            "SquareCrossing", "SquareCrossingConfig", "GroupCrossing", "GroupCrossingConfig", "Mixed", "MixedConfig",
-           "Corridor", "CorridorConfig", "CrowdSizes", "CrowdSizesConfig"]
+           "Corridor", "CorridorConfig", "CrowdSizes", "CrowdSizesConfig", "Recorded", "RecordedConfig"]

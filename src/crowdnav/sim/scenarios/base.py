@@ -28,6 +28,10 @@ class Scenario(Protocol):
 
     A scenario may also offer `sample_batch(rngs) -> EpisodeStarts`, the episodes of
     `sample_episode(self, rng)` for many generators at once; the simulator then uses it for resets.
+    One whose episodes depend on the split (a recording cut into disjoint stretches of time)
+    offers `sample_in_split(rng, split)` instead, which the simulator calls with the split of each
+    episode's seed. One whose humans walk recorded tracks has `track_duration`, the seconds of
+    track each episode carries (`crowdnav.sim.tracks`).
     """
 
     max_humans: int
@@ -69,8 +73,8 @@ class _Budget:
 _budget: ContextVar[_Budget | None] = ContextVar("placement_budget", default=None)
 
 
-def sample_episode(scenario: Scenario, rng: np.random.Generator) -> EpisodeStart:
-    """`scenario.sample(rng)`, drawn again (from the same generator, so still one episode per seed)
+def sample_episode(scenario: Scenario, rng: np.random.Generator, split: str = "train") -> EpisodeStart:
+    """`scenario.sample(rng)` (or `sample_in_split(rng, split)` where it has one), drawn again (from the same generator, so still one episode per seed)
     when one agent cannot be placed; a crowd that does not fit fails once the redraws have spent
     RESTART_BUDGET tries.
 
@@ -81,9 +85,10 @@ def sample_episode(scenario: Scenario, rng: np.random.Generator) -> EpisodeStart
     budget = _Budget()
     token = _budget.set(budget)
     try:
+        in_split = getattr(scenario, "sample_in_split", None)
         while True:
             try:
-                return scenario.sample(rng)
+                return in_split(rng, split) if in_split is not None else scenario.sample(rng)
             except PlacementError:
                 if budget.restarted and budget.remaining() <= 0:
                     raise
