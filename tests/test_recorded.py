@@ -84,7 +84,7 @@ def test_the_shipped_sample_is_zara1_and_always_there():
 
 @pytest.mark.parametrize("scene", AVAILABLE)
 def test_replayed_humans_stand_where_the_interpolated_recording_puts_them(scene):
-    config = setting(scene)
+    config = setting(scene, **{"scenario.align": False})
     sim = CrowdSimulator(config, num_envs=1)
     seed = case_seed(config.splits, "test", 3)
     scenario = sim.scenario
@@ -156,6 +156,25 @@ def test_walking_groups_are_the_lines_of_groups_txt(scene):
     assert together > 0
 
 
+def test_an_aligned_episode_is_the_recorded_one_turned_so_that_the_robot_walks_up():
+    aligned, recorded = setting("zara1"), setting("zara1", **{"scenario.align": False})
+    a, b = (make_scenario(c.scenario, c.robot) for c in (aligned, recorded))
+    for case in range(5):
+        seed = case_seed(aligned.splits, "test", case)
+        x, y = a.sample_in_split(np.random.default_rng(seed), "test"), b.sample_in_split(np.random.default_rng(seed), "test")
+        direction = x.robot_goal - x.robot_position
+        assert abs(direction[0]) < 1e-9 and direction[1] > 0
+        assert np.isclose(x.robot_heading, np.pi / 2)
+
+        def gaps(start):  # every distance between the robot's start and goal, the tracks and the walls
+            points = np.concatenate([[start.robot_position, start.robot_goal], start.human_track.reshape(-1, 2),
+                                     start.walls.reshape(-1, 2)])
+            points = points[np.isfinite(points[:, 0])]
+            return np.hypot(*(points[:, None] - points[None]).transpose(2, 0, 1))
+
+        np.testing.assert_allclose(gaps(x), gaps(y), atol=1e-9)
+
+
 def test_train_validation_and_test_windows_never_share_a_moment():
     config = setting("zara1")
     scenario = make_scenario(config.scenario, config.robot)
@@ -170,15 +189,23 @@ def test_train_validation_and_test_windows_never_share_a_moment():
 def test_reactive_humans_enter_when_recorded_and_react_to_the_robot():
     replay, reactive = setting("zara1"), setting("zara1", human_model="social_force")
     seeds = [case_seed(replay.splits, "test", k) for k in range(10)]
-    robot = lambda: StraightLineRobot(1.0)  # noqa: E731
-    a = run_episodes(replay, robot, seeds, batch_size=10, progress=False)
-    b = run_episodes(reactive, robot, seeds, batch_size=10, progress=False)
-    for x, y in zip(a, b):
-        steps = min(x.steps, y.steps)
-        first = lambda r: r.human_present[: steps + 1].argmax(axis=0)  # noqa: E731
-        assert (first(x) == first(y)).all()  # the same people enter at the same step
-    moved = [np.abs(x.human_position[1:3] - y.human_position[1:3]).max() for x, y in zip(a, b)]
-    assert max(moved) > 0.01  # social force moves them otherwise than the recording did
+    sims = [CrowdSimulator(c, num_envs=10) for c in (replay, reactive)]
+    entered = []
+    for sim in sims:
+        sim.reset(seeds)
+        active = [sim.state.human_active.copy()]
+        for _ in range(40):
+            sim.step(np.zeros((10, 2)))  # a robot standing still: people walk around it
+            active.append(sim.state.human_active.copy())
+        active = np.array(active)
+        entered.append(np.where(active.any(axis=0), active.argmax(axis=0), -1))
+    assert (entered[0] == entered[1]).all()  # the same people enter at the same step
+    assert (entered[0] > 0).any()  # (and some enter during the episode)
+    records = [run_episodes(c, lambda: StraightLineRobot(1.0), seeds, batch_size=10, progress=False)
+               for c in (replay, reactive)]
+    moved = [np.abs(x.human_position[1:3] - y.human_position[1:3]).max() for x, y in zip(*records)
+             if x.human_position.shape == y.human_position.shape]
+    assert moved and max(moved) > 0.01  # social force moves them otherwise than the recording did
 
 
 def test_metrics_count_intrusions_into_real_groups_and_only_present_humans():

@@ -13,7 +13,10 @@ The robot crosses the scene's main flow: the flow's axis is the principal direct
 scene's recorded velocities; the robot's path runs perpendicular to it, through the median of the
 window's positions moved by up to 1 m each way, in a random direction, `crossing` metres long or
 less where the walked area is narrower (the 1st to 99th percentile of the scene's positions
-across the flow, less 0.5 m each side), its start at least 1 m from everyone present.
+across the flow, less 0.5 m each side), its start at least 1 m from everyone present. Each episode
+is then turned about the origin (unless `align` is off) so that the robot walks along +y, as in every simulated
+scenario (policies trained there, such as PPO's, whose actions are in the world frame, meet the
+frame they learned in; distances, and so every metric, are unchanged).
 """
 
 from __future__ import annotations
@@ -49,6 +52,14 @@ class RecordedConfig(ComponentConfig):
     human_radius: PositiveFloat = 0.3
     crossing: PositiveFloat = 8.0  # length of the robot's straight path from start to goal
     min_humans: int = Field(1, ge=0)  # a window with fewer people present at its start is drawn again
+    align: bool = True  # turn each episode so that the robot walks along +y (False: the recording's frame)
+
+
+def upward(direction: np.ndarray) -> np.ndarray:
+    """The rotation (2, 2) that turns `direction` to +y."""
+    angle = np.pi / 2 - np.arctan2(direction[1], direction[0])
+    cos, sin = np.cos(angle), np.sin(angle)
+    return np.array([[cos, -sin], [sin, cos]])
 
 
 @lru_cache(maxsize=8)
@@ -122,14 +133,18 @@ class Recorded:
         rows = np.arange(people.size)
         speed = np.nanmean(np.hypot(velocity[..., 0], velocity[..., 1]), axis=1)
         robot_start, robot_goal = self._robot_path(rng, track, on)
+        turn = upward(robot_goal - robot_start) if c.align else np.eye(2)
+        track, velocity = track @ turn.T, velocity @ turn.T
+        walls = (r.walls.reshape(-1, 2, 2) @ turn.T).reshape(-1, 4)
         return EpisodeStart(
             human_position=track[rows, entry], human_goal=track[rows, leave],
             human_velocity=np.where(on[:, :1], np.nan_to_num(velocity[:, 0]), 0.0),
             human_radius=np.full(people.size, c.human_radius),
             human_v_pref=np.clip(speed, MIN_V_PREF, MAX_V_PREF),
             human_group=r.group[people].copy(),
-            robot_position=robot_start, robot_goal=robot_goal, robot_radius=self.robot.radius,
-            robot_v_pref=self.robot.v_pref, robot_heading=0.0, walls=r.walls.copy(),
+            robot_position=turn @ robot_start, robot_goal=turn @ robot_goal, robot_radius=self.robot.radius,
+            robot_v_pref=self.robot.v_pref, robot_heading=float(np.arctan2(*(turn @ (robot_goal - robot_start))[::-1])),
+            walls=walls,
             human_track=track, track_step=r.step,
         )
 
