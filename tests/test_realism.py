@@ -1,0 +1,55 @@
+"""The human-model realism protocol on recordings built by hand, where the truth is known."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from crowdnav.evaluation.realism import OBSERVED, PREDICTED, realism, windows
+
+FRAMES = OBSERVED + PREDICTED
+
+
+def walkers(paths: list[np.ndarray]) -> np.ndarray:
+    """A recording (K, P, 2) of people each on a path (K, 2)."""
+    return np.stack(paths, axis=1)
+
+
+def straight(start, velocity, frames=FRAMES):
+    return np.asarray(start, float) + np.asarray(velocity, float) * 0.4 * np.arange(frames)[:, None]
+
+
+@pytest.mark.parametrize("predictor", ["constant_velocity", "linear", "orca", "social_force"])
+def test_people_walking_straight_and_apart_are_predicted_where_they_go(predictor):
+    recording = walkers([straight([0, 0], [1.2, 0]), straight([0, 20], [0, -0.8])])
+    result = realism(predictor, recording)
+    assert result.people == 2 and result.false_contacts == 0
+    assert result.ade < 0.01 and result.fde < 0.01
+
+
+def test_a_head_on_pair_that_swerved_is_a_false_contact_for_constant_velocity_not_for_orca():
+    # Two people walk at each other 0.1 m off one line; in truth both swerve 0.5 m aside to pass.
+    swerve = np.concatenate([np.zeros(OBSERVED), np.minimum(np.arange(1, PREDICTED + 1) * 0.2, 0.5)])
+    a = straight([-4.0, -0.05], [1.0, 0.0])
+    b = straight([4.0, 0.05], [-1.0, 0.0])
+    a[:, 1] -= swerve
+    b[:, 1] += swerve
+    recording = walkers([a, b])
+    assert realism("constant_velocity", recording).false_contacts == 1.0  # both meet where they did not
+    orca = realism("orca", recording)
+    assert orca.false_contacts == 0.0  # ORCA's walkers avoid each other
+    assert orca.ade < realism("constant_velocity", recording).ade + 0.5
+
+
+def test_windows_score_only_people_seen_in_all_twenty_frames():
+    late = np.full((FRAMES + 2, 2), np.nan)
+    late[3:] = straight([0, 5], [1, 0], FRAMES - 1)
+    recording = walkers([straight([0, 0], [1, 0], FRAMES + 2), late])
+    samples = windows(recording)
+    assert [k0 for k0, _, _ in samples] == [0, 1, 2]
+    assert all(scored.tolist() == [0] for _, scored, _ in samples[:2])  # the late one is not in frames 0-19
+    assert samples[2][1].tolist() == [0] and samples[2][2].tolist() == [0, 1]  # ... but walks in window 2
+    with pytest.raises(ValueError, match="no window"):
+        realism("linear", recording[:10])
+    with pytest.raises(ValueError, match="unknown predictor"):
+        realism("magic", recording)
