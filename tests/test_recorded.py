@@ -11,7 +11,7 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 import numpy as np
@@ -44,7 +44,7 @@ def setting(scene: str, **overrides):
     return load_preset(scene, {"scenario.path": str(ROOT), **overrides})
 
 
-@lru_cache(maxsize=None)
+@cache
 def annotations(scene: str) -> tuple[np.ndarray, float, float]:
     """The rows of the scene's obsmat.txt, its first frame and its frame step."""
     rows = np.loadtxt(ROOT / SCENES[scene] / "obsmat.txt")

@@ -35,7 +35,7 @@ def fixed_sim(episode, **overrides):
 
 def test_time_limit_is_exact():
     sim = fixed_sim(start([((5.0, 5.0), (5.0, 5.0))]))
-    for step in range(1, 200):
+    for step in range(1, 200):  # noqa: B007  (the step the loop ends on is checked)
         result = sim.step(np.zeros((1, 2)))
         if result.truncated[0]:
             break

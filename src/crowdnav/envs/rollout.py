@@ -15,7 +15,8 @@ viewer shows).
 from __future__ import annotations
 
 import math
-from typing import Callable, NamedTuple, Protocol, Sequence
+from collections.abc import Callable, Sequence
+from typing import NamedTuple, Protocol
 
 import numpy as np
 from gymnasium.vector import AutoresetMode

@@ -8,7 +8,8 @@ does that natively (SAME_STEP autoreset), so this adapter only converts layouts.
 
 from __future__ import annotations
 
-from typing import Any, Sequence
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 from gymnasium.vector import AutoresetMode

@@ -6,8 +6,9 @@ training all step episodes through it.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import fields
-from typing import Any, Sequence
+from typing import Any
 
 import gymnasium as gym
 import numpy as np

@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, NamedTuple, Sequence
+from typing import Any, NamedTuple
 
 from crowdnav.atomic_files import write_csv_atomic, write_json_atomic
 from crowdnav.envs.rollout import Actor, run_episodes

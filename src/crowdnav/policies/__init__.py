@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Callable
+from typing import TYPE_CHECKING, Any
 
 from crowdnav.policies.base import RobotPolicy
 from crowdnav.policies.model_files import ModelFileError, pretrained_path

@@ -20,7 +20,8 @@ every lookup here loads first.
 
 from __future__ import annotations
 
-from typing import Any, Callable, Generic, Literal, TypeVar
+from collections.abc import Callable
+from typing import Any, Generic, Literal, TypeVar
 
 from pydantic import BaseModel, ConfigDict, create_model
 

@@ -14,8 +14,9 @@ Because the humans decide before the robot acts, their next velocities are known
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import NamedTuple, Sequence
+from typing import NamedTuple
 
 import numpy as np
 

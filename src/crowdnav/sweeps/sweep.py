@@ -10,9 +10,10 @@ from __future__ import annotations
 import json
 import math
 import os
+from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Any
 
 import numpy as np
 import yaml
@@ -81,7 +82,7 @@ def sweep_lock(out: Path) -> Iterator[None]:
                 continue
             except PermissionError:
                 pass
-            raise SweepSpecError(f"another sweep (pid {pid}) is running in {out}: wait for it or pick another --out")
+            raise SweepSpecError(f"another sweep (pid {pid}) is running in {out}: wait for it or pick another --out") from None
         with os.fdopen(fd, "w") as f:
             f.write(str(os.getpid()))
         break
