@@ -1,8 +1,8 @@
 """A sweep: ORCA at two crowd sizes, seen and unseen by the humans, on local worker processes.
 
-The same spec runs on a Ray cluster with `run_sweep(..., ray_address="auto")` (or `crowdnav
-sweep SPEC --out DIR --ray auto`); see the README for starting one.
-Run: python examples/sweep.py [--out runs/example_sweep] [--episodes 20]
+The same cells run as tasks on a Ray cluster with `--ray auto` (`run_sweep(..., ray_address=...)`,
+or `crowdnav sweep SPEC --out DIR --ray auto`); the README says how to start one.
+Run: python examples/sweep.py [--out runs/example_sweep] [--episodes 20] [--ray auto]
 """
 
 from __future__ import annotations
@@ -21,12 +21,12 @@ SPEC = {
 }
 
 
-def main(out: str, episodes: int, workers: int) -> Path:
+def main(out: str, episodes: int, workers: int, ray: str | None = None) -> Path:
     out_dir = Path(out)
     out_dir.mkdir(parents=True, exist_ok=True)
     spec_file = out_dir / "sweep.yaml"
     spec_file.write_text(yaml.safe_dump({**SPEC, "evaluate": {**SPEC["evaluate"], "episodes": episodes}}))
-    results = run_sweep(load_spec(spec_file), out_dir, workers=workers, progress=False)
+    results = run_sweep(load_spec(spec_file), out_dir, workers=workers, ray_address=ray, progress=False)
     print((results.parent / "summary.md").read_text())
     return results
 
@@ -36,5 +36,6 @@ if __name__ == "__main__":
     parser.add_argument("--out", default="runs/example_sweep")
     parser.add_argument("--episodes", type=int, default=20)
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--ray", default=None, help="a Ray cluster's address (auto: the one started here)")
     args = parser.parse_args()
-    main(args.out, args.episodes, args.workers)
+    main(args.out, args.episodes, args.workers, args.ray)

@@ -51,6 +51,7 @@ def test_evaluate_bad_input_is_one_clear_message(capsys):
     assert "600 episodes exceed the test split's 500 cases" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_render_writes_png_and_animation(tmp_path):
     assert main(["evaluate", "--preset", "corridor", "--episodes", "1", "--out", str(tmp_path), "-q"]) == 0
     assert main(["render", str(tmp_path), "--episode", "100", "--out", str(tmp_path / "pic")]) == 0
@@ -161,6 +162,7 @@ def test_learned_policy_without_a_model_or_with_a_bad_one_is_a_clear_error(tmp_p
     assert "is not a crowdnav model" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_train_cli_writes_a_run_and_refuses_to_overwrite_it(tmp_path, capsys):
     out = tmp_path / "run"
     assert main(["train", "--policy", "lstm_rl", "--preset", "smoke", "--out", str(out), "-q"]) == 0
@@ -185,6 +187,7 @@ def test_train_logs_to_tensorboard_when_asked(tmp_path):
     assert len(events.Scalars("rl/val_success")) == sum(row.startswith("rl,") for row in rows)
 
 
+@pytest.mark.slow
 def test_render_annotates_with_the_planners_attention_and_action_values(tmp_path):
     assert main(["evaluate", "--policy", "sarl", "--episodes", "1", "--out", str(tmp_path), "-q"]) == 0
     assert main(["render", str(tmp_path), "--episode", "100", "--policy", "sarl", "--format", "gif",

@@ -39,18 +39,21 @@ def test_custom_components(tmp_path):
     assert "ORCA among dawdlers" in out
 
 
+@pytest.mark.slow
 def test_sweep(tmp_path):
     out = run("sweep.py", "--out", "sweep", "--episodes", "2", "--workers", "1", cwd=tmp_path)
     assert (tmp_path / "sweep" / "results.csv").read_text().count("\n") == 5  # header and the 4 cells
     assert "success rate" in out
 
 
+@pytest.mark.slow
 def test_evaluate_view_report(tmp_path):
     run("evaluate_view_report.py", "--out", "rep", "--episodes", "2", cwd=tmp_path)
     for path in ("orca/summary.json", "orca/viewer.html", "sarl/viewer.html", "report/report.html", "report/report.md"):
         assert (tmp_path / "rep" / path).stat().st_size > 0, path
 
 
+@pytest.mark.slow
 def test_real_pedestrians(tmp_path):
     out = run("real_pedestrians.py", "--episodes", "2", "--out", "zara1.png", cwd=tmp_path)
     assert "intrusion into real groups" in out and (tmp_path / "zara1.png").stat().st_size > 0

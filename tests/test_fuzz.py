@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -47,6 +48,7 @@ def clean_or_refused(code: int, err: str) -> None:
         assert code == 0, err
 
 
+@pytest.mark.slow
 @settings(max_examples=1500, deadline=None, derandomize=True, suppress_health_check=list(HealthCheck))
 @given(data=SCENARIO, steps=st.integers(0, 12))
 def test_any_scenario_file_runs_cleanly_or_is_refused(tmp_path_factory, capsys, data, steps):
@@ -81,6 +83,7 @@ OVERRIDE_VALUES = st.one_of(st.integers(-2, 12), st.floats(-2, 12), st.sampled_f
 @settings(max_examples=500, deadline=None, derandomize=True, suppress_health_check=list(HealthCheck))
 @given(overrides=st.dictionaries(OVERRIDE_KEYS, OVERRIDE_VALUES, max_size=3),
        preset=st.sampled_from(["crowdnav", "group_strict", "corridor"]))
+@pytest.mark.slow
 def test_any_config_override_runs_cleanly_or_is_refused(tmp_path_factory, capsys, overrides, preset):
     tmp = tmp_path_factory.mktemp("fuzz")
     sets = [arg for key, value in overrides.items() for arg in ("--set", f"{key}={value}")]

@@ -98,6 +98,7 @@ def test_a_sweep_whose_cells_would_replicate_one_run_is_refused(tmp_path, capsys
     assert message in capsys.readouterr().err and not (tmp_path / "out" / "cells").exists()
 
 
+@pytest.mark.slow
 def test_a_second_sweep_on_the_same_directory_is_refused_while_the_first_runs(tmp_path, capsys):
     import subprocess
     import sys
@@ -120,6 +121,7 @@ def test_a_second_sweep_on_the_same_directory_is_refused_while_the_first_runs(tm
     assert not (out / "sweep.pid").exists() and len((out / "results.csv").read_text().splitlines()) == 5
 
 
+@pytest.mark.slow
 def test_a_lock_left_by_a_dead_sweep_is_taken_over(tmp_path):
     spec = tmp_path / "spec.yaml"
     spec.write_text("policy: linear\nevaluate: {episodes: 2}\ngrid: {env.scenario.num_humans: [3]}\n")

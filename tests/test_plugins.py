@@ -79,6 +79,7 @@ def sweep_rows(out: Path) -> list[dict[str, str]]:
         return list(csv.DictReader(f))
 
 
+@pytest.mark.slow
 def test_a_sweep_on_local_processes_uses_the_plugins_components(plugin_path, tmp_path):
     crowdnav(plugin_path, "sweep", str(sweep_spec(tmp_path)), "--out", str(tmp_path / "out"), "--workers", "2", "-q")
     rows = sweep_rows(tmp_path / "out")

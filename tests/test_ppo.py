@@ -53,6 +53,7 @@ def test_adapter_resets_in_the_same_step_with_the_terminal_observation():
     assert all("terminal_observation" not in infos[i] for i in np.flatnonzero(~done))
 
 
+@pytest.mark.slow
 def test_a_tiny_ppo_run_improves_and_its_model_evaluates(tmp_path):
     # One standing human: learning to walk to the goal is a few thousand steps of PPO.
     setting = {"scenario.num_humans": 1, "human_model": {"type": "static"}}
@@ -144,6 +145,7 @@ class _Payload:
         return (open, (self.marker, "w"))
 
 
+@pytest.mark.slow
 def test_an_interrupted_run_resumes_exactly(tmp_path):
     """Stopped twice and resumed, a run ends with the uninterrupted run's weights and log rows."""
     config = load_ppo_config("smoke", "ppo_group", {"total_steps": 4096, "val_every_steps": 1024,

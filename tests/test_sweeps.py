@@ -160,6 +160,7 @@ def test_a_grid_of_whole_config_sections_is_summarised_per_section(tmp_path):
     assert '"progress"' in rows[1] and (tmp_path / "out" / "success_rate.png").is_file()
 
 
+@pytest.mark.slow
 def test_an_evaluation_sweep_of_trained_models_summarises_them_as_seeds(tmp_path, monkeypatch, serial_sweep):
     """`model` cells evaluate models trained elsewhere (paths relative to where the sweep runs):
     each gives the metrics its training sweep measured, and the models trained with seeds 0 and 1

@@ -12,6 +12,7 @@ from crowdnav.training.config import load_train_config
 from crowdnav.training.td_value import CHECKPOINT_FILE, Run, train, validate
 
 
+@pytest.mark.slow
 def test_tiny_training_beats_untrained_networks(tmp_path):
     # One human, so that a few hundred demonstrations teach the value; the RL phase is the smoke one.
     overrides = {"il_episodes": 300, "il_epochs": 40, "il_learning_rate": 0.02,
@@ -28,6 +29,7 @@ def test_tiny_training_beats_untrained_networks(tmp_path):
     assert (tmp_path / "train_config.yaml").exists()
 
 
+@pytest.mark.slow
 def test_resume_continues_the_same_run_and_more_rl_episodes_extend_it(tmp_path):
     config = load_train_config("smoke", "cadrl")  # 20 RL episodes
     whole = tmp_path / "whole"
@@ -109,6 +111,7 @@ def test_training_leaves_torch_global_rng_alone(tmp_path):
     assert all(torch.equal(a[k], b[k]) for k in a)
 
 
+@pytest.mark.slow
 def test_kills_at_the_awkward_instants_resume_to_the_uninterrupted_run(tmp_path, monkeypatch):
     """Killed after the imitation row but before its checkpoint, and after an RL validation row but
     before its checkpoint (with a half-written checkpoint left behind): the resumed runs end with the

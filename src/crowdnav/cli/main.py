@@ -270,6 +270,11 @@ def cmd_warmup(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    return build_parsers()[0]
+
+
+def build_parsers() -> tuple[argparse.ArgumentParser, dict[str, argparse.ArgumentParser]]:
+    """The `crowdnav` parser and each subcommand's (for the documentation's command reference)."""
     from crowdnav import __version__
     from crowdnav.policies import LEARNED_POLICIES, POLICIES, PPO_NAMES
     from crowdnav.sim.scenarios import SCENARIOS
@@ -279,8 +284,13 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"crowdnav {__version__}")
     parser.add_argument("-v", "--verbose", action="store_true", help="log at INFO level")
     sub = parser.add_subparsers(dest="command", required=True)
+    commands: dict[str, argparse.ArgumentParser] = {}
 
-    ev = sub.add_parser("evaluate", help="run a policy over a seeded split and print the metrics table")
+    def command(name: str, **kwargs: str) -> argparse.ArgumentParser:
+        commands[name] = sub.add_parser(name, **kwargs)
+        return commands[name]
+
+    ev = command("evaluate", help="run a policy over a seeded split and print the metrics table")
     ev.add_argument("--policy", default="orca", choices=POLICIES.names())
     ev.add_argument("--preset", default="crowdnav", help="see `crowdnav presets`")
     ev.add_argument("--split", default="test", choices=SPLITS)
@@ -306,7 +316,7 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     ev.set_defaults(func=cmd_evaluate)
 
-    tr = sub.add_parser("train", help="train a value network (imitation of ORCA, then TD learning) or a PPO robot")
+    tr = command("train", help="train a value network (imitation of ORCA, then TD learning) or a PPO robot")
     tr.add_argument("--policy", required=True, choices=LEARNED_POLICIES + PPO_NAMES)
     tr.add_argument("--preset", default=None, help="training recipe: paper (default), fresh, fast, smoke for "
                     "value networks; default, curriculum, smoke for PPO")
@@ -321,7 +331,7 @@ def build_parser() -> argparse.ArgumentParser:
     tr.add_argument("-q", "--quiet", action="store_true", help="no progress bars")
     tr.set_defaults(func=cmd_train)
 
-    sw = sub.add_parser("sweep", help="run a grid of train/evaluate cells (local processes or a Ray cluster)")
+    sw = command("sweep", help="run a grid of train/evaluate cells (local processes or a Ray cluster)")
     sw.add_argument("spec", help="sweep spec (YAML); see crowdnav.sweeps.spec")
     sw.add_argument("--out", required=True, help="sweep directory; rerunning skips finished cells")
     sw.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="local worker processes (default: cores)")
@@ -329,13 +339,13 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     sw.set_defaults(func=cmd_sweep)
 
-    sim = sub.add_parser("simulate", help="replay one episode described in a YAML or JSON scenario file")
+    sim = command("simulate", help="replay one episode described in a YAML or JSON scenario file")
     sim.add_argument("file")
     sim.add_argument("--steps", type=int, required=True)
     sim.add_argument("--out", required=True, help="output .npz with positions, velocities (and outcome)")
     sim.set_defaults(func=cmd_simulate)
 
-    ren = sub.add_parser("render", help="draw an episode record as PNG and MP4 (GIF without ffmpeg)")
+    ren = command("render", help="draw an episode record as PNG and MP4 (GIF without ffmpeg)")
     ren.add_argument("record", help="an episode .npz, or an evaluate --out directory with --episode")
     ren.add_argument("--episode", type=int, default=None, help="seed of the episode in an --out directory")
     ren.add_argument("--format", default="all", choices=("png", "mp4", "gif", "all"))
@@ -346,28 +356,28 @@ def build_parser() -> argparse.ArgumentParser:
     ren.add_argument("--preset", default="crowdnav", help="setting the planner assumes (time step, reward)")
     ren.set_defaults(func=cmd_render)
 
-    view = sub.add_parser("view", help="write a self-contained HTML replay of every episode of an evaluation run")
+    view = command("view", help="write a self-contained HTML replay of every episode of an evaluation run")
     view.add_argument("run", help="an evaluate --out directory")
     view.add_argument("--out", default=None, help="HTML file to write (default: RUN/viewer.html)")
     view.set_defaults(func=cmd_view)
 
-    rep = sub.add_parser("report", help="compare runs in an HTML and Markdown report with figures and viewers")
+    rep = command("report", help="compare runs in an HTML and Markdown report with figures and viewers")
     rep.add_argument("runs", nargs="+", help="evaluate --out and/or train --out directories")
     rep.add_argument("--out", required=True, help="directory for report.html, report.md, figures/, viewers/")
     rep.add_argument("--overwrite", action="store_true", help="replace a report already in --out")
     rep.set_defaults(func=cmd_report)
 
-    pre = sub.add_parser("presets", help="list the shipped presets")
+    pre = command("presets", help="list the shipped presets")
     pre.set_defaults(func=cmd_presets)
 
-    comp = sub.add_parser("components", help="list every registered component by kind, with its config fields "
+    comp = command("components", help="list every registered component by kind, with its config fields "
                           "and defaults (plugins included)")
     comp.set_defaults(func=cmd_components)
 
-    warm = sub.add_parser("warmup", help="compile every numba kernel once for this machine (for install scripts)")
+    warm = command("warmup", help="compile every numba kernel once for this machine (for install scripts)")
     warm.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     warm.set_defaults(func=cmd_warmup)
-    return parser
+    return parser, commands
 
 
 FIRST_RUN_NOTE = ("crowdnav: compiling its numba kernels for this machine, once (about 10-30 s; "
