@@ -100,12 +100,18 @@ class ValuePlanner:
         next_robot[:, ROBOT.position] = end.reshape(-1, 2)
         next_robot[:, ROBOT.velocity] = velocity.reshape(-1, 2)
         next_humans = self.transition.next_humans(obs, dt)
+        # Slots no env fills (padding up to the setting's largest crowd) are left out of the
+        # network's pass: it masks them anyway, and they can outnumber the humans present.
+        slots = np.flatnonzero(mask.any(axis=0)) if not mask.all() else np.arange(n)
         attention = None
         with torch.inference_mode():
-            values = evaluate_states(self.network, next_robot, next_humans, mask, robots_per_crowd=a)["value"]
+            values = evaluate_states(self.network, next_robot, next_humans[:, slots], mask[:, slots],
+                                     robots_per_crowd=a)["value"]
             if with_attention:
-                now = evaluate_states(self.network, obs["robot"], humans, mask)
-                attention = now["attention"].numpy() if "attention" in now else None
+                now = evaluate_states(self.network, obs["robot"], humans[:, slots], mask[:, slots])
+                if "attention" in now:
+                    attention = np.zeros((e, n), dtype=np.float32)
+                    attention[:, slots] = now["attention"].numpy()
         values = values.numpy().astype(np.float64).reshape(e, a)
         discount = self.gamma ** (dt * robot["v_pref"])[:, None]
         rewards = rewards.reshape(e, a)

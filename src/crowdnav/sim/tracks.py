@@ -37,10 +37,6 @@ def resample_track(track: np.ndarray, track_step: float, time_step: float, point
     return out
 
 
-def step_index(time: float, time_step: float) -> int:
-    return int(round(time / time_step))
-
-
 @kernel
 def follow_tracks(human_track, human_position, human_velocity, human_goal, human_radius, human_active, time, envs,
                   time_step):

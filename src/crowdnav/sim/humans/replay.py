@@ -7,7 +7,6 @@ import numpy as np
 from crowdnav.sim.humans.base import HUMAN_MODELS
 from crowdnav.sim.registry import plain_config
 from crowdnav.sim.state import WorldState
-from crowdnav.sim.tracks import step_index
 
 ReplayConfig = plain_config("replay", "Humans walk their recorded tracks (a recorded scenario's), reacting to no one.")
 
@@ -20,12 +19,10 @@ class ReplayHumans:
         points = state.human_track.shape[2]
         if not points:
             raise ValueError("human model 'replay' needs a scenario with recorded tracks (type: recorded)")
-        target = state.human_goal.copy()
-        for env in np.flatnonzero(running):
-            k = step_index(float(state.time[env]), time_step) + 1
-            if k < points:
-                on_track = np.isfinite(state.human_track[env, :, k, 0])
-                target[env, on_track] = state.human_track[env, on_track, k]
+        k = np.minimum(np.rint(state.time / time_step).astype(np.int64) + 1, points - 1)  # each env's next step
+        ahead = np.take_along_axis(state.human_track, k[:, None, None, None], axis=2)[:, :, 0]  # (E, N, 2)
+        ahead = np.where((np.rint(state.time / time_step) + 1 < points)[:, None, None], ahead, np.nan)
+        target = np.where(np.isfinite(ahead[..., :1]), ahead, state.human_goal)
         velocity = (target - state.human_position) / time_step
         return np.where(state.human_active[..., None] & running[:, None, None], velocity, 0.0)
 
