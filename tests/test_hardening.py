@@ -175,3 +175,70 @@ def test_a_record_holding_nan_is_refused_by_view_and_render(tmp_path, capsys):
     assert "human_position holds NaN or inf" in capsys.readouterr().err and not (run / "viewer.html").exists()
     assert main(["render", str(path), "--format", "png"]) == 2
     assert "human_position holds NaN or inf" in capsys.readouterr().err
+
+
+def test_a_sweep_cell_whose_model_changed_is_evaluated_again(tmp_path, capsys, monkeypatch):
+    import shutil
+
+    from crowdnav.policies.model_files import pretrained_path
+
+    monkeypatch.chdir(tmp_path)
+    shutil.copy(pretrained_path("sarl"), tmp_path / "model.pt")
+    (tmp_path / "sweep.yaml").write_text("policy: sarl\nevaluate: {preset: crowdnav, episodes: 2}\n"
+                                         "grid: {model: [model.pt]}\n")
+    args = ["sweep", "sweep.yaml", "--out", "out", "--workers", "1", "--quiet"]
+    assert main(args) == 0
+    result = next((tmp_path / "out" / "cells").glob("*/result.json"))
+    first = result.stat().st_mtime_ns
+    assert main(args) == 0 and result.stat().st_mtime_ns == first  # same weights: the cell stays done
+    shutil.copy(pretrained_path("lm_sarl").with_name("sarl.pt"), tmp_path / "model.pt")  # (the same file again)
+    assert main(args) == 0 and result.stat().st_mtime_ns == first
+    data = (tmp_path / "model.pt").read_bytes()
+    (tmp_path / "model.pt").write_bytes(data + b"\0")  # other bytes (torch ignores the trailing zero)
+    assert main(args) == 0 and result.stat().st_mtime_ns != first  # evaluated again
+
+
+def test_an_evaluation_records_the_checksum_of_the_weights_it_used(tmp_path, capsys):
+    import hashlib
+    import json
+
+    from crowdnav.policies.model_files import pretrained_path
+
+    assert main(["evaluate", "--policy", "sarl", "--episodes", "1", "--out", str(tmp_path / "e"), "--quiet"]) == 0
+    summary = json.loads((tmp_path / "e" / "summary.json").read_text())
+    assert summary["model_sha256"] == hashlib.sha256(pretrained_path("sarl").read_bytes()).hexdigest()
+
+
+def test_results_never_go_into_a_training_directory_nor_a_sweep_into_an_evaluation(tmp_path, capsys):
+    (tmp_path / "train").mkdir()
+    (tmp_path / "train" / "metrics.csv").write_text("phase,steps\n")
+    assert main(["evaluate", "--policy", "orca", "--episodes", "1", "--out", str(tmp_path / "train")]) == 2
+    assert "holds a training run (metrics.csv)" in capsys.readouterr().err
+    assert main(["evaluate", "--policy", "orca", "--episodes", "1", "--out", str(tmp_path / "ev"), "--quiet"]) == 0
+    (tmp_path / "s.yaml").write_text("policy: orca\nevaluate: {episodes: 1}\ngrid: {env.scenario.num_humans: [3]}\n")
+    assert main(["sweep", str(tmp_path / "s.yaml"), "--out", str(tmp_path / "ev"), "--quiet"]) == 2
+    assert "holds an evaluation or a training run" in capsys.readouterr().err
+    (tmp_path / "file").write_text("x")
+    assert main(["sweep", str(tmp_path / "s.yaml"), "--out", str(tmp_path / "file"), "--quiet"]) == 2
+    assert "is a file" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("spec, message", [
+    ("policy: foo\ngrid: {env.scenario.num_humans: [3]}\n", "unknown policy 'foo'"),
+    ("evaluate: {split: bogus}\ngrid: {env.scenario.num_humans: [3]}\n", "unknown split 'bogus'"),
+    ("evaluate: {split: val, episodes: 5000}\ngrid: {env.scenario.num_humans: [3]}\n", "exceed the val split"),
+    ("policy: sarl\ngrid: {model: [3]}\n", "model must be the path"),
+])
+def test_sweep_cells_that_could_only_fail_later_are_refused_before_any_runs(tmp_path, capsys, spec, message):
+    (tmp_path / "s.yaml").write_text(spec)
+    assert main(["sweep", str(tmp_path / "s.yaml"), "--out", str(tmp_path / "out"), "--quiet"]) == 2
+    assert message in capsys.readouterr().err and not (tmp_path / "out" / "cells").exists()
+
+
+def test_an_unreachable_ray_address_is_one_clear_message(tmp_path, capsys):
+    pytest.importorskip("ray")
+    (tmp_path / "s.yaml").write_text("evaluate: {episodes: 1}\ngrid: {env.scenario.num_humans: [3]}\n")
+    assert main(["sweep", str(tmp_path / "s.yaml"), "--out", str(tmp_path / "out"), "--ray", "127.0.0.1:9",
+                 "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "cannot reach a Ray cluster at '127.0.0.1:9'" in err and "Traceback" not in err

@@ -93,6 +93,7 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
         write_evaluation(out, result, config, {
             "policy": args.policy, "preset": args.preset, "split": args.split, "episodes": len(seeds),
             "safety_space": args.safety_space, "model": args.model,
+            "model_sha256": getattr(policy, "model_sha256", None),
             "lookahead": getattr(getattr(policy, "transition", None), "name", None),
             "torch_threads": None if args.policy in SCRIPTED_POLICIES else args.threads or 1})
         print(f"wrote {out / 'summary.json'}, {out / 'episodes.csv'} and {len(seeds)} records in {out / 'episodes'}")
@@ -123,7 +124,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         spec = load_spec(args.spec)
         announce_first_run()
         results = run_sweep(spec, args.out, workers=args.workers, ray_address=args.ray, progress=not args.quiet)
-    except SweepSpecError as err:
+    except (SweepSpecError, ValueError) as err:  # (ValueError: a Ray cluster that cannot be reached)
         return _fail(str(err))
     print(f"wrote {results}, {results.parent / 'summary.md'} and {results.parent / 'success_rate.png'}")
     return 0

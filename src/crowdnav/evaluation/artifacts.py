@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import hashlib
 import os
 import subprocess
 import tempfile
@@ -26,6 +27,9 @@ def check_output_dir(path: str | Path, marker: str, overwrite: bool = False) -> 
         raise ValueError(f"{path} is a file, not a directory for results")
     if (path / marker).exists() and not overwrite:
         raise ValueError(f"{path} already holds a run ({marker}): pass --overwrite to replace it or pick another --out")
+    other = [name for name in TRAINING_FILES if (path / name).exists()]
+    if other:
+        raise ValueError(f"{path} holds a training run ({', '.join(other)}): give the results their own --out")
     try:
         path.mkdir(parents=True, exist_ok=True)
         fd, probe = tempfile.mkstemp(dir=path, prefix=".write-test.")
@@ -34,6 +38,18 @@ def check_output_dir(path: str | Path, marker: str, overwrite: bool = False) -> 
     except OSError as err:
         raise ValueError(f"cannot write results to {path}: {err.strerror}") from None
     return path
+
+
+TRAINING_FILES = ("checkpoint.pt", "metrics.csv", "train_config.yaml")  # what marks a training directory
+
+
+def file_sha256(path: str | Path) -> str:
+    """The SHA-256 of a file's bytes: which weights an evaluation used, even of a run still training."""
+    digest = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
 
 
 def git_revision() -> str:

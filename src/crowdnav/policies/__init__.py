@@ -118,8 +118,10 @@ def load_planner(name: str, config: SimConfig, model: str | Path | None = None,
     # Models from before the lookahead option were all trained at constant velocity.
     lookahead = lookahead or info.get("train_config", {}).get("lookahead", "constant_velocity")
     c = components or Components()
-    return ValuePlanner(network, config.time_step, config.gamma, c.reward or make_reward(config),
-                        c.termination or make_termination(config), config.robot.v_pref, transition=lookahead)
+    planner = ValuePlanner(network, config.time_step, config.gamma, c.reward or make_reward(config),
+                           c.termination or make_termination(config), config.robot.v_pref, transition=lookahead)
+    planner.model_sha256 = info["sha256"]  # which weights it plays (a training run may replace model.pt)
+    return planner
 
 
 __all__ = ["RobotPolicy", "ORCARobot", "SocialForceRobot", "StraightLineRobot", "POLICIES",

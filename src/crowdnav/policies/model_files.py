@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import hashlib
+import io
 import os
 import tempfile
 from pathlib import Path
@@ -39,21 +41,25 @@ def save_model(path: str | Path, policy: str, network: nn.Module, info: dict[str
 
 
 def read_model_file(path: str | Path, policy: str | None = None) -> dict[str, Any]:
-    """The dict stored in a model file (tensors and plain values only: loading never runs code)."""
+    """The dict stored in a model file (tensors and plain values only: loading never runs code),
+    with "sha256", the checksum of the bytes it was read from."""
     import torch
 
     path = Path(path)
     try:
-        data = torch.load(path, map_location="cpu", weights_only=True)  # a model file never runs code
+        raw = path.read_bytes()  # read once: the checksum is of the very weights loaded
+        data = torch.load(io.BytesIO(raw), map_location="cpu", weights_only=True)  # a model file never runs code
     except FileNotFoundError:
         raise ModelFileError(f"no model at {path}") from None
+    except IsADirectoryError:
+        raise ModelFileError(f"{path} is a directory without a {MODEL_FILE}") from None
     except Exception as err:  # torch raises many kinds for a corrupt file
         raise ModelFileError(f"{path} is not a crowdnav model: {err}") from None
     if not isinstance(data, dict) or {"policy", "state_dict"} - set(data):
         raise ModelFileError(f"{path} is not a crowdnav model (no policy or weights inside)")
     if policy is not None and data["policy"] != policy:
         raise ModelFileError(f"{path} holds a {data['policy']} model, not {policy}")
-    return data
+    return {**data, "sha256": hashlib.sha256(raw).hexdigest()}
 
 
 def load_model(path: str | Path, policy: str | None = None) -> tuple[nn.Module, dict[str, Any]]:
@@ -73,7 +79,7 @@ def load_model(path: str | Path, policy: str | None = None) -> tuple[nn.Module, 
     except RuntimeError as err:
         raise ModelFileError(f"{path}: weights do not fit the {data['policy']} network: {err}") from None
     network.eval()
-    return network, data.get("info", {})
+    return network, {**data.get("info", {}), "sha256": data["sha256"]}
 
 
 def pretrained_path(policy: str) -> Path:

@@ -46,6 +46,7 @@ class PPORobot:
     """
 
     privileged = False
+    model_sha256: str | None = None  # the checksum of the model file it was loaded from
 
     def __init__(self, policy: MultiInputActorCriticPolicy, observation: str, v_pref: float,
                  discrete: bool) -> None:
@@ -88,4 +89,6 @@ def load_ppo(name: str, path: str | Path, v_pref: float) -> PPORobot:
         policy.load_state_dict(data["state_dict"])
     except (KeyError, RuntimeError, ValueError) as err:
         raise ModelFileError(f"{path}: cannot rebuild its {name} policy: {err}") from None
-    return PPORobot(policy, PPO_POLICIES[name], v_pref, discrete=bool(info["actions"]))
+    robot = PPORobot(policy, PPO_POLICIES[name], v_pref, discrete=bool(info["actions"]))
+    robot.model_sha256 = data["sha256"]  # which weights it plays (a training run may replace model.pt)
+    return robot

@@ -57,6 +57,8 @@ class ValuePlanner:
             "simulator" reads the privileged observation (`privileged` is then true).
     """
 
+    model_sha256: str | None = None  # the checksum of the model file it was loaded from
+
     def __init__(self, network: nn.Module, time_step: float, gamma: float, reward_fn: RewardFn,
                  termination: Termination, v_pref: float = 1.0, epsilon: float = 0.0,
                  rng: np.random.Generator | None = None, transition: TransitionName = "constant_velocity") -> None:

@@ -9,13 +9,16 @@ from pathlib import Path
 from typing import Any
 
 from crowdnav.atomic_files import write_json_atomic
+from crowdnav.evaluation.artifacts import file_sha256
 from crowdnav.evaluation.evaluate import evaluate, split_seeds, write_evaluation
 from crowdnav.policies import make_policy
+from crowdnav.policies.model_files import MODEL_FILE
 from crowdnav.presets import load_preset
 from crowdnav.sweeps.spec import SweepSpec
 
 RESULT_FILE = "result.json"  # written last: a cell holding it is finished
 RUNNING_FILE = "running.pid"  # the pid of the process running the cell
+MODEL_CHECKSUM = "model_sha256"  # in an evaluate-only cell's row: the weights it evaluated
 
 
 def settings(spec: SweepSpec, params: dict[str, Any]) -> tuple[str, dict[str, Any], dict[str, Any], dict[str, Any]]:
@@ -39,9 +42,11 @@ def model_path(params: dict[str, Any], base: str) -> Path | None:
 
 def check_cell(spec: SweepSpec, params: dict[str, Any], base: str) -> None:
     """Validate a cell's configs and model without running anything (raises ValueError naming the field)."""
-    from crowdnav.policies import PPO_NAMES, SCRIPTED_POLICIES
+    from crowdnav.policies import POLICIES, PPO_NAMES, SCRIPTED_POLICIES
 
     policy, train, env, evaluation = settings(spec, params)
+    if not isinstance(policy, str) or policy not in POLICIES.names():
+        raise ValueError(f"unknown policy {policy!r}; choose one of {POLICIES.names()}")
     if spec.train is None:  # (they would change nothing: cells that differ only by them replicate one run)
         trained = [k for k in params if k.startswith("train.")]
         if trained:
@@ -49,7 +54,10 @@ def check_cell(spec: SweepSpec, params: dict[str, Any], base: str) -> None:
         if "seed" in params and "model" not in params:
             raise ValueError("seed is the training seed: a sweep without a train step has none to vary "
                              "(give it with the model it trained, as a grid entry {seed: S, model: PATH})")
+    if "model" in params and not isinstance(params["model"], str):
+        raise ValueError(f"model must be the path of a model file or training directory, got {params['model']!r}")
     config = load_preset(spec.evaluate.preset, evaluation)
+    split_seeds(config, spec.evaluate.split, spec.evaluate.episodes)  # a known split, enough cases
     model = model_path(params, base)
     if model is not None:
         if spec.train is not None:
@@ -103,11 +111,23 @@ def run_cell(spec_json: str, params: dict[str, Any], cell_dir: str, base: str) -
                                                     "split": spec.evaluate.split})
     summary = json.loads((out / "eval" / "summary.json").read_text())
     row = {**params, **{k: v for k, v in summary.items() if isinstance(v, (int, float)) or v is None}}
+    if "model" in params:  # a cell is finished only while its model is these weights
+        row[MODEL_CHECKSUM] = robot.model_sha256
     write_json_atomic(out / RESULT_FILE, row)
     (out / RUNNING_FILE).unlink()
     return row
 
 
-def finished_row(cell_dir: Path) -> dict[str, Any] | None:
+def finished_row(cell_dir: Path, params: dict[str, Any], base: str) -> dict[str, Any] | None:
+    """The results of a finished cell; None for a cell to run (again): unfinished, or evaluating a
+    model whose weights changed since (a file replaced, a symlink pointing elsewhere)."""
     path = cell_dir / RESULT_FILE
-    return json.loads(path.read_text()) if path.exists() else None
+    if not path.exists():
+        return None
+    row = json.loads(path.read_text())
+    model = model_path(params, base)
+    if model is not None:
+        file = model / MODEL_FILE if model.is_dir() else model
+        if not file.is_file() or file_sha256(file) != row.get(MODEL_CHECKSUM):
+            return None
+    return row

@@ -67,7 +67,12 @@ def run_ray(jobs: list[Job], address: str, on_done: OnDone, retries: int = 2) ->
         import ray
     except ImportError:
         raise ValueError("--ray needs the ray package: pip install 'crowdnav[ray]'") from None
-    ray.init(address=address, ignore_reinit_error=True, log_to_driver=False)
+    try:
+        ray.init(address=address, ignore_reinit_error=True, log_to_driver=False)
+    except Exception as err:  # (ConnectionError, ValueError, Ray's own: an unreachable or unnamed cluster)
+        where = "no Ray cluster runs on this machine" if address == "auto" else f"cannot reach a Ray cluster at {address!r}"
+        raise ValueError(f"--ray {address}: {where} ({type(err).__name__}); start one with `ray start --head` "
+                         "(after `ray get-auth-token --generate`, see the README) or drop --ray") from None
     task = ray.remote(max_retries=retries, num_cpus=1)(run_cell)
     refs = {task.remote(*job): index for index, job in enumerate(jobs)}
     try:

@@ -49,6 +49,10 @@ def run_sweep(spec: SweepSpec, out: str | Path, workers: int = 1, ray_address: s
     """Run every unfinished cell (serially with workers=1, else on `workers` processes, or on Ray
     at `ray_address`) and write the aggregates; returns DIR/results.csv."""
     out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise SweepSpecError(f"--out {out} is a file: give a directory for the sweep")
+    if (out / "summary.json").exists() or (out / "checkpoint.pt").exists():
+        raise SweepSpecError(f"--out {out} holds an evaluation or a training run: give the sweep its own directory")
     cells = spec.expand()
     base = os.getcwd()  # where the cells' relative model paths are read from, wherever they run
     for params in cells:  # every cell's configs are checked before any cell runs
@@ -100,7 +104,7 @@ def _run_cells(spec: SweepSpec, out: Path, cells: list[dict[str, Any]], base: st
         raise SweepSpecError(f"{out} holds a sweep of another spec: pick a new --out")
     write_text_atomic(spec_file, text)
     dirs = [out / "cells" / cell_id(params) for params in cells]
-    rows: list[dict[str, Any] | None] = [finished_row(d) for d in dirs]
+    rows: list[dict[str, Any] | None] = [finished_row(d, params, base) for d, params in zip(dirs, cells)]
     todo = [i for i, row in enumerate(rows) if row is None]
     jobs = [(spec.model_dump_json(), cells[i], str(dirs[i].resolve()), base) for i in todo]
     with tqdm(total=len(cells), initial=len(cells) - len(todo), desc="cells", unit="cell", disable=not progress) as bar:
