@@ -282,3 +282,11 @@ def test_the_readers_fill_gaps_linearly_and_read_maps_and_split_files(tmp_path):
     (tmp_path / "split.txt").write_text("0\t1\t0.0\t1.0\n10\t1\t0.4\t1.0\n20\t1\t1.2\t1.0\n")
     position, velocity, ids = read_split_file(tmp_path / "split.txt")
     np.testing.assert_allclose(velocity[:, 0, 0], np.gradient([0.0, 0.4, 1.2], 0.4))
+
+
+def test_walls_come_from_map_xml_unless_turned_off():
+    lines = (ROOT / SCENES["zara1"] / "map.xml").read_text().count("<Line ")
+    for walls, expected in ((True, lines), (False, 0)):
+        config = setting("zara1", **{"scenario.walls": walls})
+        start = make_scenario(config.scenario, config.robot).sample_in_split(np.random.default_rng(0), "test")
+        assert start.walls.shape == (expected, 4)

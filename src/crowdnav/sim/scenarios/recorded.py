@@ -53,6 +53,7 @@ class RecordedConfig(ComponentConfig):
     crossing: PositiveFloat = 8.0  # length of the robot's straight path from start to goal
     min_humans: int = Field(1, ge=0)  # a window with fewer people present at its start is drawn again
     align: bool = True  # turn each episode so that the robot walks along +y (False: the recording's frame)
+    walls: bool = True  # the obstacle lines of the scene's map.xml
 
 
 def upward(direction: np.ndarray) -> np.ndarray:
@@ -84,7 +85,8 @@ class Recorded:
         starts = np.arange(present.shape[0])
         overlapping = (self.first[None] <= starts[:, None] + self.window_points - 1) & (self.last[None] >= starts[:, None])
         self.max_humans = int(overlapping.sum(axis=1).max())
-        self.max_walls = int(r.walls.shape[0])
+        self.walls = r.walls if config.walls else np.zeros((0, 4))
+        self.max_walls = int(self.walls.shape[0])
         points, moving = r.position[present], r.velocity[present]
         flow = np.linalg.eigh(moving.T @ moving)[1][:, -1]
         self.across = np.array([-flow[1], flow[0]])
@@ -135,7 +137,7 @@ class Recorded:
         robot_start, robot_goal = self._robot_path(rng, track, on)
         turn = upward(robot_goal - robot_start) if c.align else np.eye(2)
         track, velocity = track @ turn.T, velocity @ turn.T
-        walls = (r.walls.reshape(-1, 2, 2) @ turn.T).reshape(-1, 4)
+        walls = (self.walls.reshape(-1, 2, 2) @ turn.T).reshape(-1, 4)
         return EpisodeStart(
             human_position=track[rows, entry], human_goal=track[rows, leave],
             human_velocity=np.where(on[:, :1], np.nan_to_num(velocity[:, 0]), 0.0),
