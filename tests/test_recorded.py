@@ -290,3 +290,31 @@ def test_walls_come_from_map_xml_unless_turned_off():
         config = setting("zara1", **{"scenario.walls": walls})
         start = make_scenario(config.scenario, config.robot).sample_in_split(np.random.default_rng(0), "test")
         assert start.walls.shape == (expected, 4)
+
+
+def test_the_viewer_and_pictures_show_who_is_in_the_scene(tmp_path):
+    import base64
+    import json
+
+    from crowdnav.viz.style import group_spaces
+    from crowdnav.viz.trajectory import plot_trajectories
+    from crowdnav.viz.viewer import encode_episode
+
+    config = setting("zara1")
+    record = run_episodes(config, lambda: StraightLineRobot(1.0), [case_seed(config.splits, "test", 1)],
+                          progress=False)[0]
+    encoded = encode_episode({"seed": record.seed}, record)
+    present = np.frombuffer(base64.b64decode(encoded["present"]), dtype=np.uint8).reshape(record.human_present.shape)
+    assert (present == record.human_present).all() and not present.all()  # someone enters or leaves
+    json.dumps(encoded)
+    assert plot_trajectories(record, tmp_path / "zara1.png").stat().st_size > 0
+
+    from matplotlib.figure import Figure
+
+    ax = Figure().subplots()
+    for frame in (0, record.steps):
+        patches = group_spaces(ax, record, frame)  # a group's space only over its members then present
+        members = [np.flatnonzero(record.human_group == g) for g in np.unique(record.human_group[record.human_group >= 0])]
+        members = [m for m in members if len(m) >= 2]
+        for patch, m in zip(patches, members):
+            assert patch.get_visible() == (record.human_present[frame, m].sum() >= 2)
