@@ -26,7 +26,7 @@ from common import host_speed, machine, spread
 from crowdnav.envs import CrowdNavEnv, CrowdNavVectorEnv
 from crowdnav.sim.env_threads import default_threads
 
-# The crowd-size study's largest group crowd (benchmarks/study/scaling.yaml).
+# The crowd-size study's largest group crowd (experiments/study/scaling.yaml).
 STUDY_50 = {"scenario.num_humans": 50, "scenario.num_groups": 15, "scenario.circle_radius": 14.0, "time_limit": 70.0}
 SETTINGS = {  # humans: (preset, overrides)
     "5": ("crowdnav", {"scenario.num_humans": 5}),

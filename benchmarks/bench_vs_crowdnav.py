@@ -1,4 +1,4 @@
-"""Issue 14's ratios against the original CrowdNav (vita-epfl/CrowdNav), measured in one run,
+"""crowdnav's speed against the original CrowdNav (vita-epfl/CrowdNav), measured in one run,
 for a machine where the original is installed.
 
 Needs the original's packages importable (`crowd_sim`, `crowd_nav`: its checkout on the path,

@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import platform
 import statistics
 import subprocess
 import sys
 import time
 from collections.abc import Callable
 
-import numpy as np
+from crowdnav.evaluation.artifacts import machine_description
 
 
 def best_time(run: Callable[[], object], repeats: int = 7, min_seconds: float = 0.3) -> float:
@@ -34,19 +33,7 @@ def best_time(run: Callable[[], object], repeats: int = 7, min_seconds: float = 
 
 
 def machine() -> str:
-    import os
-
-    return (f"{platform.processor() or platform.machine()} ({vector_isa()}), {os.cpu_count()} cores, "
-            f"Python {platform.python_version()}, numpy {np.__version__}")
-
-
-def vector_isa() -> str:
-    """The widest x86 vector extension the CPU has (hosts of one VM kind differ, and so do speeds)."""
-    try:
-        flags = next(line for line in open("/proc/cpuinfo") if line.startswith("flags")).split()
-    except (OSError, StopIteration):
-        return "unknown ISA"
-    return next((name for flag, name in (("avx512f", "AVX-512"), ("avx2", "AVX2")) if flag in flags), "no AVX2")
+    return machine_description()
 
 
 DEPENDENCIES = "import numpy, numba, gymnasium, pydantic"  # what a crowdnav process imports besides itself

@@ -11,6 +11,6 @@ ROOT = Path(__file__).resolve().parents[1]
 
 def test_ruff_finds_nothing():
     pytest.importorskip("ruff")  # (installed by the test extra)
-    proc = subprocess.run([sys.executable, "-m", "ruff", "check", "src", "tests", "benchmarks", "examples"], cwd=ROOT,
+    proc = subprocess.run([sys.executable, "-m", "ruff", "check", "src", "tests", "benchmarks", "experiments", "examples", "docs"], cwd=ROOT,
                           capture_output=True, text=True)
     assert proc.returncode == 0, proc.stdout + proc.stderr

@@ -4,11 +4,13 @@ from __future__ import annotations
 
 import hashlib
 import os
+import platform
 import subprocess
 import tempfile
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import yaml
 
 import crowdnav
@@ -50,6 +52,23 @@ def file_sha256(path: str | Path) -> str:
         for block in iter(lambda: f.read(1 << 20), b""):
             digest.update(block)
     return digest.hexdigest()
+
+
+def machine_description() -> str:
+    """CPU (with its widest x86 vector extension: hosts of one VM kind differ, and so do speeds
+    and torch's kernels), cores, Python and NumPy: the machine a table was measured on."""
+    return (f"{platform.processor() or platform.machine()} ({vector_isa()}), {os.cpu_count()} cores, "
+            f"Python {platform.python_version()}, numpy {np.__version__}")
+
+
+def vector_isa() -> str:
+    """The widest x86 vector extension the CPU has."""
+    try:
+        with open("/proc/cpuinfo") as cpuinfo:
+            flags = next(line for line in cpuinfo if line.startswith("flags")).split()
+    except (OSError, StopIteration):
+        return "unknown ISA"
+    return next((name for flag, name in (("avx512f", "AVX-512"), ("avx2", "AVX2")) if flag in flags), "no AVX2")
 
 
 def git_revision() -> str:

@@ -2,8 +2,8 @@
 with a 95% confidence interval over seeds (Student t), on the 500 test cases of the crowdnav preset.
 
 Train the seeds here (each run lands in OUT/seed_K, timed) or evaluate runs made before:
-  python benchmarks/seed_spread.py --policy sarl --preset fast --seeds 0 1 2 --out runs/sarl_seeds
-  python benchmarks/seed_spread.py --policy sarl --runs runs/a runs/b runs/c
+  python experiments/seed_spread.py --policy sarl --preset fast --seeds 0 1 2 --out runs/sarl_seeds
+  python experiments/seed_spread.py --policy sarl --runs runs/a runs/b runs/c
 """
 
 from __future__ import annotations
@@ -14,8 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
-from common import machine
 from crowdnav.envs.rollout import run_episodes
+from crowdnav.evaluation.artifacts import machine_description as machine
 from crowdnav.evaluation.summary import summarize
 from crowdnav.policies import LEARNED_POLICIES, make_policy
 from crowdnav.presets import load_preset

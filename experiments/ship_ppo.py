@@ -1,6 +1,6 @@
 """Ship a trained PPO robot with the package: its model, metrics.csv, train_config.yaml, and a
 json with its command, seed, durations and strict test results (500 cases of group_strict).
-Run: python benchmarks/ship_ppo.py --run runs/curriculum/curriculum_seed0 --command "..."
+Run: python experiments/ship_ppo.py --run runs/curriculum/curriculum_seed0 --command "..."
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ from pathlib import Path
 
 import yaml
 
-from common import machine
+from crowdnav.evaluation.artifacts import machine_description as machine
 from crowdnav.evaluation.evaluate import evaluate, split_seeds
 from crowdnav.evaluation.summary import summary_json
 from crowdnav.policies import make_policy

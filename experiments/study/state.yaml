@@ -1,7 +1,7 @@
 # Study part (a): PPO on the full per-human state against the reduced group state, at 5, 10 and
 # 20 humans, 3 seeds each, in group_strict. Each cell trains PPO (1.5M env steps, the default
 # preset) and evaluates its best model on 200 strict test cases.
-# Run: crowdnav sweep benchmarks/study/state.yaml --out runs/study_state [--ray auto]
+# Run: crowdnav sweep experiments/study/state.yaml --out runs/study_state [--ray auto]
 policy: ppo_group
 train: {preset: default}
 evaluate: {preset: group_strict, episodes: 200}

@@ -2,7 +2,7 @@
 
 Settings: invisible robot with 5 humans (the paper's), visible robot, and square crossing.
 Learned policies use the models shipped in the package (or --model-dir DIR/<policy>).
-Run: python benchmarks/reproduce_table.py [--policies sarl lm_sarl]
+Run: python experiments/reproduce_table.py [--policies sarl lm_sarl]
 """
 
 from __future__ import annotations
@@ -10,8 +10,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from common import machine
 from crowdnav.envs.rollout import run_episodes
+from crowdnav.evaluation.artifacts import machine_description as machine
 from crowdnav.evaluation.summary import summarize
 from crowdnav.policies import LEARNED_POLICIES, make_policy
 from crowdnav.policies.model_files import ModelFileError

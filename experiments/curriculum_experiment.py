@@ -5,7 +5,7 @@ the curriculum arm plays group_relaxed (intrusions only measured) for the first 
 then group_strict. Each run's best model on validation is evaluated on the 500 strict test cases.
 Writes DIR/<arm>_seed<k>/ (training runs), DIR/results.md (table with 95% intervals over seeds)
 and DIR/learning_curves.png. Runs already finished are reused, unfinished ones resumed.
-Run: python benchmarks/curriculum_experiment.py --seeds 0 1 2 --steps 1500000 --workers 2
+Run: python experiments/curriculum_experiment.py --seeds 0 1 2 --steps 1500000 --workers 2
 """
 
 from __future__ import annotations
@@ -17,8 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-from common import machine
 from crowdnav.envs.rollout import run_episodes
+from crowdnav.evaluation.artifacts import machine_description as machine
 from crowdnav.evaluation.summary import summarize
 from crowdnav.policies import make_policy
 from crowdnav.presets import load_preset

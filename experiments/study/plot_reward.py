@@ -1,7 +1,7 @@
 """Plot the reward sweep (study part b): success, collisions, intrusions and time to goal for each
 training reward, the mean over seeds with a 95% t-interval.
 
-Run: python benchmarks/study/plot_reward.py runs/study_reward [--out FILE.png]
+Run: python experiments/study/plot_reward.py runs/study_reward [--out FILE.png]
 """
 
 from __future__ import annotations

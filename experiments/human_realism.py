@@ -3,7 +3,7 @@
 scene's whole recording; formulas and hand-made models need no training on the other four), and
 the share of people the prediction puts in contact (centres < 0.2 m) where the real ones were not.
 See crowdnav.evaluation.realism for the protocol.
-Run: python benchmarks/human_realism.py --splits DIR   (DIR: the split files' all_data/ folder)
+Run: python experiments/human_realism.py --splits DIR   (DIR: the split files' all_data/ folder)
 """
 
 from __future__ import annotations
@@ -14,8 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
-from common import machine
 from crowdnav.data.ethucy import read_split_file
+from crowdnav.evaluation.artifacts import machine_description as machine
 from crowdnav.evaluation.realism import realism
 
 TEST_SETS = {"ETH": ["biwi_eth"], "HOTEL": ["biwi_hotel"], "UNIV": ["students001", "students003"],

@@ -2,7 +2,7 @@
 humans, one line per policy; with several seeds per cell, the mean over seeds with a 95%
 t-interval. Used for study parts (a) and (c).
 
-Run: python benchmarks/study/plot_scaling.py runs/study_scaling [--out FILE.png]
+Run: python experiments/study/plot_scaling.py runs/study_scaling [--out FILE.png]
 """
 
 from __future__ import annotations

@@ -7,12 +7,12 @@
 # - sarl: `crowdnav train --policy sarl --preset fresh --set seed=K --out runs/sarl_fresh_seedK`
 #   for K = 0, 1, 2 (5 humans, no groups, as CrowdNav trains);
 # - ppo and ppo_group: the 10-human cells (3 groups, group_strict) of the state study,
-#   `crowdnav sweep benchmarks/study/state.yaml --out runs/study_state`;
+#   `crowdnav sweep experiments/study/state.yaml --out runs/study_state`;
 # - lm_sarl: seed 0 is the shipped model (`crowdnav train --policy lm_sarl --preset paper`), seeds 1
 #   and 2 `crowdnav train --policy lm_sarl --preset paper --set seed=K --out runs/lm_sarl_paper_seedK`
 #   (5 humans, no groups; about 2 hours a seed on one core here).
 # ORCA and social force are deterministic: one run each.
-# Run: crowdnav sweep benchmarks/study/scaling.yaml --out runs/study_scaling_lm_seeds --workers 2
+# Run: crowdnav sweep experiments/study/scaling.yaml --out runs/study_scaling_lm_seeds --workers 2
 policy: orca
 evaluate: {preset: group_strict, episodes: 100}
 grid:

@@ -6,7 +6,7 @@ social force (`human_model: social_force`), so they make way for the robot. The 
 scene's main flow; entering a real walking group's space (groups.txt) ends the episode, as in
 group_strict. Brackets are 95% intervals (Wilson for rates, normal for means). Scenes other than
 zara1 need $CROWDNAV_DATA (OpenTraj's datasets/ folder).
-Run: python benchmarks/real_scenes.py [--scenes zara1 hotel] [--policies orca sarl] [--episodes 200]
+Run: python experiments/real_scenes.py [--scenes zara1 hotel] [--policies orca sarl] [--episodes 200]
 """
 
 from __future__ import annotations
@@ -14,8 +14,8 @@ from __future__ import annotations
 import argparse
 import time
 
-from common import machine
 from crowdnav.envs.rollout import run_episodes
+from crowdnav.evaluation.artifacts import machine_description as machine
 from crowdnav.evaluation.summary import summarize
 from crowdnav.policies import make_policy
 from crowdnav.presets import load_preset

@@ -3,7 +3,7 @@
 Strict (group_strict: entering a group's space ends the episode as a failure) and relaxed
 (group_relaxed) settings; ORCA, social force, the shipped SARL and LM-SARL, and the shipped PPO
 robots (or --model-dir DIR/<policy>). Brackets are 95% intervals (Wilson for rates, normal for means).
-Run: python benchmarks/group_table.py [--settings group_strict] [--policies orca sarl ppo_group]
+Run: python experiments/group_table.py [--settings group_strict] [--policies orca sarl ppo_group]
 """
 
 from __future__ import annotations
@@ -11,8 +11,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from common import machine
 from crowdnav.envs.rollout import run_episodes
+from crowdnav.evaluation.artifacts import machine_description as machine
 from crowdnav.evaluation.summary import summarize
 from crowdnav.policies import make_policy
 from crowdnav.policies.model_files import ModelFileError

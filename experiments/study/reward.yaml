@@ -1,6 +1,6 @@
 # Study part (b): the training reward of group-aware PPO in group_strict: crowdnav against progress
 # (eq. 4) against smooth_avoid (eq. 8), and sweeps of C_disc and C_avoid, 3 seeds each.
-# Run: crowdnav sweep benchmarks/study/reward.yaml --out runs/study_reward [--ray auto]
+# Run: crowdnav sweep experiments/study/reward.yaml --out runs/study_reward [--ray auto]
 policy: ppo_group
 train: {preset: default}
 evaluate: {preset: group_strict, episodes: 200}
