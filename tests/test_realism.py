@@ -53,3 +53,27 @@ def test_windows_score_only_people_seen_in_all_twenty_frames():
         realism("linear", recording[:10])
     with pytest.raises(ValueError, match="unknown predictor"):
         realism("magic", recording)
+
+
+def test_predict_writes_each_test_sets_figures(tmp_path, capsys):
+    import json
+
+    from crowdnav.cli.main import main
+    from crowdnav.evaluation.realism import TEST_SETS
+
+    for files in TEST_SETS.values():  # people walking straight, 0.4 s apart, in the split files' format
+        for name in files:
+            rows = [f"{10 * k}\t{p}\t{0.5 * k + p}\t{3.0 * p}" for k in range(FRAMES + 3) for p in (1, 2)]
+            (tmp_path / f"{name}.txt").write_text("\n".join(rows) + "\n")
+    out = tmp_path / "cv.json"
+    assert main(["predict", "--data", str(tmp_path), "--out", str(out)]) == 0
+    report = json.loads(out.read_text())
+    assert set(report["scenes"]) == {"eth", "hotel", "univ", "zara1", "zara2"}
+    for name, scene in report["scenes"].items():  # 4 windows of 20 in 23 frames, per recording
+        assert scene["windows"] == 4 * len(TEST_SETS[name]) and scene["ade"] < 1e-9 and scene["fde"] < 1e-9
+    assert report["scenes"]["univ"]["people"] == 2 * report["scenes"]["eth"]["people"]  # two recordings pooled
+    assert main(["predict", "--predictor", "magic", "--data", str(tmp_path)]) == 2
+    assert "unknown predictor 'magic'" in capsys.readouterr().err
+    (tmp_path / "biwi_eth.txt").write_text("0\t1\tx\t2\n")
+    assert main(["predict", "--data", str(tmp_path)]) == 2
+    assert "biwi_eth.txt:1: not a number" in capsys.readouterr().err

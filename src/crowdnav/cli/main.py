@@ -230,6 +230,29 @@ def cmd_report(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_predict(args: argparse.Namespace) -> int:
+    from dataclasses import asdict
+
+    from crowdnav.atomic_files import write_json_atomic
+    from crowdnav.evaluation.realism import OBSERVED, PREDICTED, test_sets
+
+    try:
+        results = test_sets(args.predictor, args.data)
+    except ValueError as err:  # also a malformed or missing split file
+        return _fail(str(err))
+    scenes = {scene: {k: v for k, v in asdict(r).items() if k != "predictor"} for scene, r in results.items()}
+    report = {"predictor": args.predictor, "observed_steps": OBSERVED, "predicted_steps": PREDICTED,
+              "step_seconds": 0.4, "scenes": scenes,
+              "mean": {k: sum(s[k] for s in scenes.values()) / len(scenes) for k in ("ade", "fde")}}
+    for scene, s in scenes.items():
+        print(f"{scene:<6} ADE {s['ade']:.3f} m  FDE {s['fde']:.3f} m  ({s['windows']} windows, {s['people']} people)")
+    print(f"mean   ADE {report['mean']['ade']:.3f} m  FDE {report['mean']['fde']:.3f} m")
+    if args.out:
+        write_json_atomic(args.out, report)
+        print(f"wrote {args.out}")
+    return 0
+
+
 def cmd_presets(args: argparse.Namespace) -> int:
     from crowdnav.presets import load_preset, preset_names
 
@@ -367,6 +390,14 @@ def build_parsers() -> tuple[argparse.ArgumentParser, dict[str, argparse.Argumen
     rep.add_argument("--out", required=True, help="directory for report.html, report.md, figures/, viewers/")
     rep.add_argument("--overwrite", action="store_true", help="replace a report already in --out")
     rep.set_defaults(func=cmd_report)
+
+    pred = command("predict", help="how well a predictor (or a human model) foresees real people: ADE/FDE on the "
+                   "five ETH/UCY test sets")
+    pred.add_argument("--predictor", default="constant_velocity",
+                      help="constant_velocity, linear, or a human model's name (orca, social_force, ...)")
+    pred.add_argument("--data", required=True, help="folder of the trajectory-prediction split files (biwi_eth.txt, ...)")
+    pred.add_argument("--out", default=None, help="write the figures as JSON here")
+    pred.set_defaults(func=cmd_predict)
 
     pre = command("presets", help="list the shipped presets")
     pre.set_defaults(func=cmd_presets)

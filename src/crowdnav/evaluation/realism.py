@@ -20,6 +20,7 @@ centre) to another scored person in the prediction while the two stayed farther 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -32,6 +33,12 @@ GOAL_AHEAD = 100.0  # metres: the simulated walkers' goals, far along their last
 FORMULA_PREDICTORS = ("constant_velocity", "linear")
 
 
+# The five standard test sets of the trajectory-prediction literature (Social GAN, Trajectron++):
+# each held-out scene's whole recording, as split files named `<file>.txt`.
+TEST_SETS = {"eth": ["biwi_eth"], "hotel": ["biwi_hotel"], "univ": ["students001", "students003"],
+             "zara1": ["crowds_zara01"], "zara2": ["crowds_zara02"]}
+
+
 @dataclass(frozen=True)
 class Realism:
     predictor: str
@@ -39,6 +46,7 @@ class Realism:
     fde: float  # metres
     false_contacts: float  # share of scored people in a contact that did not happen
     people: int  # scored person-windows
+    windows: int = 0  # 20-frame windows with someone scored
 
 
 def windows(position: np.ndarray, stride: int = 1) -> list[tuple[int, np.ndarray, np.ndarray]]:
@@ -113,13 +121,17 @@ def false_contact_people(predicted: np.ndarray, truth: np.ndarray, contact: floa
     return int(false.any(axis=1).sum())
 
 
+def check_predictor(predictor: str) -> None:
+    if predictor not in FORMULA_PREDICTORS and predictor not in HUMAN_MODELS.names():
+        raise ValueError(f"unknown predictor {predictor!r}; choose one of {FORMULA_PREDICTORS} or a human model "
+                         f"{HUMAN_MODELS.names()}")
+
+
 def realism(predictor: str, position: np.ndarray, time_step: float = 0.1, radius: float = 0.3,
             contact: float = 0.2, stride: int = 1) -> Realism:
     """`predictor` (a formula or a human model's name) on every window of `position` (K, P, 2), a
     recording on its 0.4 s grid (`crowdnav.data.ethucy`), NaN where a person is absent."""
-    if predictor not in FORMULA_PREDICTORS and predictor not in HUMAN_MODELS.names():
-        raise ValueError(f"unknown predictor {predictor!r}; choose one of {FORMULA_PREDICTORS} or a human model "
-                         f"{HUMAN_MODELS.names()}")
+    check_predictor(predictor)
     samples = windows(position, stride)
     if not samples:
         raise ValueError(f"the recording has no window of {OBSERVED + PREDICTED} frames with anyone in all of them")
@@ -138,4 +150,23 @@ def realism(predictor: str, position: np.ndarray, time_step: float = 0.1, radius
         false += false_contact_people(guess, truth, contact)
         people += len(scored)
     return Realism(predictor, float(np.concatenate(errors).mean()), float(np.concatenate(finals).mean()),
-                   false / people, people)
+                   false / people, people, len(samples))
+
+
+def test_sets(predictor: str, data: str | Path) -> dict[str, Realism]:
+    """`realism` of `predictor` on each of TEST_SETS, read from the split files in `data` (UNIV's
+    two recordings pooled, weighted by their scored people)."""
+    from crowdnav.data.ethucy import read_split_file
+
+    check_predictor(predictor)
+    out = {}
+    for scene, files in TEST_SETS.items():
+        parts = [realism(predictor, read_split_file(Path(data) / f"{name}.txt")[0]) for name in files]
+        people = sum(r.people for r in parts)
+
+        def pooled(field: str) -> float:
+            return sum(getattr(r, field) * r.people for r in parts) / people  # noqa: B023
+
+        out[scene] = Realism(predictor, pooled("ade"), pooled("fde"), pooled("false_contacts"), people,
+                             sum(r.windows for r in parts))
+    return out
