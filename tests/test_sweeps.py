@@ -3,6 +3,7 @@ killed mid-cell; an interrupted sweep resumed; bad specs refused before any cell
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import signal
@@ -178,6 +179,8 @@ def test_an_evaluation_sweep_of_trained_models_summarises_them_as_seeds(tmp_path
     for cell in (tmp_path / "out" / "cells").iterdir():
         row = json.loads((cell / RESULT_FILE).read_text())
         expected = trained[row["seed"]][1]
-        assert {k: v for k, v in row.items() if k != "model"} == expected
+        assert {k: v for k, v in row.items() if k not in ("model", "model_sha256")} == expected
+        weights = serial_sweep / row["model"] / "model.pt"
+        assert row["model_sha256"] == hashlib.sha256(weights.read_bytes()).hexdigest()  # which weights it played
     header, _, *rows = (tmp_path / "out" / "summary.md").read_text().splitlines()
     assert len(rows) == 1 and "| 2 |" in rows[0] and "model" not in header
