@@ -257,6 +257,16 @@ def test_a_bad_file_or_a_missing_scene_exits_with_code_2_and_one_message(tmp_pat
     assert "ETH/seq_hotel/obsmat.txt" in missing.stderr and "CROWDNAV_DATA" in missing.stderr
 
 
+def test_a_recording_whose_test_stretch_is_empty_is_refused_with_exit_code_2(tmp_path, capsys):
+    from crowdnav.cli.main import main
+
+    early = "".join(f"{10 * k} {p} {k * 0.1 + p} 0 {p} 0.25 0 0\n" for k in range(100) for p in (1, 2))
+    write_scene(tmp_path, early + "5990 3 0 0 0 0 0 0\n")  # 240 s, people in the first 40 s only (and one at the end)
+    code = main(["evaluate", "--policy", "orca", "--preset", "zara1", "--set", f"scenario.path={tmp_path}",
+                 "--episodes", "2"])
+    assert code == 2 and "no window of its val stretch starts with 1 people" in capsys.readouterr().err
+
+
 def test_a_window_longer_than_a_stretch_is_refused(tmp_path):
     write_scene(tmp_path, GOOD_ROWS)  # 99 grid steps: a validation stretch of 4 s
     with pytest.raises(DataFileError, match="val stretch .* shorter than scenario.window"):

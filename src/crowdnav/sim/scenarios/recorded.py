@@ -104,6 +104,9 @@ class Recorded:
             raise DataFileError(
                 f"scene {self.config.scene!r}: its {split} stretch ({(end - first) * self.recording.step:.1f} s) is "
                 f"shorter than scenario.window={self.config.window} s: pick a shorter window")
+        if not (self.recording.present[first:last + 1].sum(axis=1) >= self.config.min_humans).any():
+            raise DataFileError(f"scene {self.config.scene!r}: no window of its {split} stretch starts with "
+                                f"{self.config.min_humans} people in the scene (scenario.min_humans)")
         return first, last
 
     def sample(self, rng: np.random.Generator) -> EpisodeStart:
