@@ -242,3 +242,12 @@ def test_an_unreachable_ray_address_is_one_clear_message(tmp_path, capsys):
                  "--quiet"]) == 2
     err = capsys.readouterr().err
     assert "cannot reach a Ray cluster at '127.0.0.1:9'" in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("content", [b"a,b\n1,2\n", b"\x80\x04\x95\x0b\x00\x00\x00\x00\x00\x00\x00}\x94\x8c\x01a\x94K\x01s."])
+def test_a_file_that_is_no_model_gets_our_message_never_torchs_advice(tmp_path, capsys, content):
+    (tmp_path / "m.pt").write_bytes(content)  # a CSV, a pickled dict
+    for policy in ("sarl", "ppo_group"):
+        assert main(["evaluate", "--policy", policy, "--model", str(tmp_path / "m.pt"), "--episodes", "1"]) == 2
+        err = capsys.readouterr().err
+        assert "is not a crowdnav model" in err and "weights_only" not in err and err.count("\n") == 1

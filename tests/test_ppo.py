@@ -218,3 +218,18 @@ def test_a_run_starts_from_the_weights_it_is_given(tmp_path):
         load_initial_weights(new_model(wider, make_venv(wider, 0)), wider)
     with pytest.raises(ModelFileError, match="no model"):
         train_ppo(load_ppo_config("smoke", "ppo_group", {"init_model": str(tmp_path / "none.pt")}), tmp_path / "run")
+
+
+def test_a_finished_run_trains_longer_on_resume_with_more_steps_and_nothing_else_may_change(tmp_path):
+    config = load_ppo_config("smoke", "ppo_group", {"total_steps": 1024, "val_every_steps": 512, "val_episodes": 3})
+    def steps() -> list[int]:
+        return [int(line.split(",")[1]) for line in (tmp_path / "metrics.csv").read_text().splitlines()[1:]]
+
+    train_ppo(config, tmp_path, progress=False)
+    first = steps()
+    longer = config.model_copy(update={"total_steps": 2048})
+    train_ppo(longer, tmp_path, resume=True, progress=False)
+    assert steps()[: len(first)] == first and first[-1] < 2048 <= steps()[-1]  # it went on from where it ended
+    assert "total_steps: 2048" in (tmp_path / "train_config.yaml").read_text()
+    with pytest.raises(ValueError, match="only --set total_steps=N may differ"):
+        train_ppo(longer.model_copy(update={"learning_rate": 1e-3}), tmp_path, resume=True, progress=False)

@@ -6,6 +6,7 @@ import hashlib
 import io
 import os
 import tempfile
+import warnings
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -48,13 +49,18 @@ def read_model_file(path: str | Path, policy: str | None = None) -> dict[str, An
     path = Path(path)
     try:
         raw = path.read_bytes()  # read once: the checksum is of the very weights loaded
-        data = torch.load(io.BytesIO(raw), map_location="cpu", weights_only=True)  # a model file never runs code
+        with warnings.catch_warnings():  # (torch warns about the pickle protocol of files it then refuses)
+            warnings.simplefilter("ignore")
+            data = torch.load(io.BytesIO(raw), map_location="cpu", weights_only=True)  # a model file never runs code
     except FileNotFoundError:
         raise ModelFileError(f"no model at {path}") from None
     except IsADirectoryError:
         raise ModelFileError(f"{path} is a directory without a {MODEL_FILE}") from None
-    except Exception as err:  # torch raises many kinds for a corrupt file
-        raise ModelFileError(f"{path} is not a crowdnav model: {err}") from None
+    except Exception as err:  # torch raises many kinds for a corrupt file; its advice to load
+        # untrusted files with weights_only=False is never passed on
+        kind = "holds objects other than tensors and plain values" if "weights_only" in str(err) else "is not a torch file"
+        raise ModelFileError(f"{path} is not a crowdnav model: it {kind} ({type(err).__name__}); give a model.pt "
+                             "written by `crowdnav train` or a training directory") from None
     if not isinstance(data, dict) or {"policy", "state_dict"} - set(data):
         raise ModelFileError(f"{path} is not a crowdnav model (no policy or weights inside)")
     if policy is not None and data["policy"] != policy:

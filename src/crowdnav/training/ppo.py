@@ -380,9 +380,14 @@ def train_ppo(config: PPOConfig, out_dir: str | Path, resume: bool = False, prog
         for stale in out.glob(f".{name}.*.tmp"):  # a save cut short by a kill
             stale.unlink()
     if resume and checkpoint.exists():
-        saved = yaml.safe_load((out / "train_config.yaml").read_text())["ppo_config"]
-        if PPOConfig.model_validate(saved) != config:
-            raise ValueError("the checkpoint was written with another PPO config; pass the same options")
+        written = yaml.safe_load((out / "train_config.yaml").read_text())
+        saved = PPOConfig.model_validate(written["ppo_config"])
+        if saved.model_copy(update={"total_steps": config.total_steps}) != config:
+            raise ValueError("the checkpoint was written with another PPO config; pass the same options "
+                             "(only --set total_steps=N may differ, to train a run longer)")
+        if config.total_steps != saved.total_steps:  # longer (or shorter): the rate's schedule follows the new length
+            written["ppo_config"] = config.model_dump(mode="json")
+            write_text_atomic(out / "train_config.yaml", yaml.safe_dump(written, sort_keys=False))
         model, venv, state = resume_model(config, checkpoint, device)
         log.info("resumed %s at %d steps", out, state.steps)
     elif not resume and (checkpoint.exists() or (out / "metrics.csv").exists()):
