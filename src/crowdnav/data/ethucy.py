@@ -54,6 +54,7 @@ class Recording:
 
     @property
     def duration(self) -> float:
+        """Seconds from the first grid point to the last."""
         return (self.position.shape[0] - 1) * self.step
 
     @property

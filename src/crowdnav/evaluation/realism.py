@@ -41,6 +41,8 @@ TEST_SETS = {"eth": ["biwi_eth"], "hotel": ["biwi_hotel"], "univ": ["students001
 
 @dataclass(frozen=True)
 class Realism:
+    """How close one predictor came to what real people did, over every window of a recording."""
+
     predictor: str
     ade: float  # metres
     fde: float  # metres
@@ -122,6 +124,7 @@ def false_contact_people(predicted: np.ndarray, truth: np.ndarray, contact: floa
 
 
 def check_predictor(predictor: str) -> None:
+    """Refuse a name that is neither a formula predictor nor a registered human model."""
     if predictor not in FORMULA_PREDICTORS and predictor not in HUMAN_MODELS.names():
         raise ValueError(f"unknown predictor {predictor!r}; choose one of {FORMULA_PREDICTORS} or a human model "
                          f"{HUMAN_MODELS.names()}")

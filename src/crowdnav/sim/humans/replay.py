@@ -16,6 +16,7 @@ class ReplayHumans:
     recording last saw it) once the track has no next point, so that it leaves there."""
 
     def velocities(self, state: WorldState, time_step: float, running: np.ndarray) -> np.ndarray:
+        """(E, N, 2) m/s; zero for humans not in the scene and envs not running."""
         points = state.human_track.shape[2]
         if not points:
             raise ValueError("human model 'replay' needs a scenario with recorded tracks (type: recorded)")

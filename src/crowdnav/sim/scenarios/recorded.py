@@ -65,6 +65,7 @@ def upward(direction: np.ndarray) -> np.ndarray:
 
 @lru_cache(maxsize=8)
 def cached_scene(scene: str, path: str | None) -> Recording:
+    """The scene read once per process (evaluations and training build many simulators of it)."""
     return load_scene(scene, path)
 
 
@@ -110,6 +111,7 @@ class Recorded:
         return first, last
 
     def sample(self, rng: np.random.Generator) -> EpisodeStart:
+        """An episode of the train stretch."""
         return self.sample_in_split(rng, "train")
 
     def draw_window(self, rng: np.random.Generator, split: str) -> tuple[int, np.ndarray]:
@@ -128,6 +130,7 @@ class Recorded:
         return k0, np.flatnonzero(r.present[k0:k0 + self.window_points].any(axis=0))
 
     def sample_in_split(self, rng: np.random.Generator, split: str) -> EpisodeStart:
+        """An episode of `split`'s stretch: a window, its people on their tracks, the robot's crossing."""
         c, r = self.config, self.recording
         k0, people = self.draw_window(rng, split)
         span = slice(k0, k0 + self.window_points)
