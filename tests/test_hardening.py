@@ -251,3 +251,10 @@ def test_a_file_that_is_no_model_gets_our_message_never_torchs_advice(tmp_path, 
         assert main(["evaluate", "--policy", policy, "--model", str(tmp_path / "m.pt"), "--episodes", "1"]) == 2
         err = capsys.readouterr().err
         assert "is not a crowdnav model" in err and "weights_only" not in err and err.count("\n") == 1
+
+
+def test_a_ppo_rollout_longer_than_the_run_is_refused_before_any_env_is_built(tmp_path, capsys):
+    assert main(["train", "--policy", "ppo_group", "--preset", "smoke", "--set", "num_envs=100000",
+                 "--out", str(tmp_path / "run")]) == 2
+    assert "one rollout (num_envs=100000 x n_steps=64" in capsys.readouterr().err
+    assert not (tmp_path / "run").exists()

@@ -96,6 +96,14 @@ class PPOConfig(BaseModel):
     # same policy, or "pretrained" for the shipped model (fine-tuning, e.g. to other crowd sizes).
     init_model: str | None = None
 
+    @model_validator(mode="after")
+    def _rollout_fits(self) -> PPOConfig:
+        rollout = self.num_envs * self.n_steps
+        if rollout > self.total_steps:
+            raise ValueError(f"one rollout (num_envs={self.num_envs} x n_steps={self.n_steps} = {rollout} steps) is "
+                             f"longer than the whole run (total_steps={self.total_steps}): use fewer envs or more steps")
+        return self
+
     @property
     def observation(self) -> str:
         return PPO_POLICIES[self.policy]
