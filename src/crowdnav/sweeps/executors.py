@@ -10,6 +10,7 @@ from __future__ import annotations
 import logging
 import multiprocessing
 import os
+import socket
 from collections.abc import Callable
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
@@ -60,6 +61,20 @@ def run_processes(jobs: list[Job], workers: int, on_done: OnDone, retries: int =
                         raise RuntimeError(f"cell {jobs[index][2]} failed {attempts[index]} times: its worker died") from None
 
 
+def check_reachable(address: str, timeout: float = 5.0) -> None:
+    """Refuse a HOST:PORT where nothing listens, at once (Ray's own client keeps retrying for
+    minutes); "auto" and ray:// addresses are left to Ray."""
+    host, sep, port = address.rpartition(":")
+    if address == "auto" or "://" in address or not sep or not port.isdigit():
+        return
+    try:
+        socket.create_connection((host, int(port)), timeout=timeout).close()
+    except OSError as err:
+        raise ValueError(f"--ray {address}: cannot reach a Ray cluster at {address!r} ({err.strerror or err}); start "
+                         "one with `ray start --head` (after `ray get-auth-token --generate`, see the README) or drop "
+                         "--ray") from None
+
+
 def run_ray(jobs: list[Job], address: str, on_done: OnDone, retries: int = 2) -> None:
     """Ray tasks on the cluster at `address` ("auto": the one this machine belongs to); Ray reruns
     a task whose worker died (`max_retries`)."""
@@ -67,6 +82,7 @@ def run_ray(jobs: list[Job], address: str, on_done: OnDone, retries: int = 2) ->
         import ray
     except ImportError:
         raise ValueError("--ray needs the ray package: pip install 'crowdnav[ray]'") from None
+    check_reachable(address)
     try:
         ray.init(address=address, ignore_reinit_error=True, log_to_driver=False)
     except Exception as err:  # (ConnectionError, ValueError, Ray's own: an unreachable or unnamed cluster)
