@@ -30,6 +30,8 @@ PRIVILEGED_KEY = "human_next_velocity"
 
 
 class RobotColumns(NamedTuple):
+    """Where each field of the observation's `robot` row lies."""
+
     position: slice
     velocity: slice
     radius: int
@@ -39,6 +41,8 @@ class RobotColumns(NamedTuple):
 
 
 class HumanColumns(NamedTuple):
+    """Where each field of an observed human's row lies."""
+
     position: slice
     velocity: slice
     radius: int

@@ -33,6 +33,8 @@ from crowdnav.sim.state import WorldState
 
 
 class Actor(Protocol):
+    """Anything that maps a batched observation to (E, 2) actions."""
+
     def act(self, obs: dict[str, np.ndarray]) -> np.ndarray: ...
 
 

@@ -12,6 +12,8 @@ from crowdnav.sim.record import EpisodeRecord
 
 
 class PlannerAnnotations(NamedTuple):
+    """What a planner considered at each step of a recorded episode, for the pictures."""
+
     attention: np.ndarray | None  # (T, N) weight of each human before each step (SARL family)
     action_scores: np.ndarray  # (T, A) reward + discounted value of each lattice action
     actions: np.ndarray  # (A, 2) the lattice velocities

@@ -21,6 +21,8 @@ EPISODE_COLUMNS = ("outcome", "time", "discounted_return", "discomfort_steps", "
 
 
 class Evaluation(NamedTuple):
+    """An evaluation's records, their metrics and the summary over them."""
+
     records: list[EpisodeRecord]
     metrics: list[EpisodeMetrics]
     summary: dict[str, Estimate | int]

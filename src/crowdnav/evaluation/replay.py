@@ -13,6 +13,8 @@ from crowdnav.sim.simulator import Components, CrowdSimulator, make_human_model
 
 
 class Replay(NamedTuple):
+    """The trajectories of a replayed scenario file."""
+
     positions: np.ndarray  # (T+1, A, 2): humans in file order, then the robot if any
     velocities: np.ndarray  # (T+1, A, 2)
     outcome: str | None  # the robot's outcome, 'running' if it had not ended; None without robot

@@ -17,6 +17,8 @@ Z95 = 1.959963984540054  # two-sided 95% normal quantile
 
 @dataclass(frozen=True)
 class Estimate:
+    """A metric's value with its 95% interval (NaN bounds where none applies)."""
+
     value: float
     low: float
     high: float

@@ -9,6 +9,8 @@ from crowdnav.sim.humans.base import preferred_velocity
 
 
 class StraightLineRobot:
+    """Walks straight at its goal at its preferred speed, whoever is in the way."""
+
     def __init__(self, kinematics: str = "holonomic") -> None:
         self.kinematics = kinematics
 

@@ -22,6 +22,8 @@ TransitionName = Literal["simulator", "constant_velocity"]
 
 
 class TransitionModel(Protocol):
+    """How a lookahead planner predicts the humans' next state for every candidate action."""
+
     privileged: bool  # needs the env's privileged observation
 
     def next_humans(self, obs: dict[str, np.ndarray], time_step: float) -> np.ndarray:
@@ -30,6 +32,8 @@ class TransitionModel(Protocol):
 
 
 class ConstantVelocity:
+    """Every human keeps its current velocity for the step."""
+
     name: TransitionName = "constant_velocity"
     privileged = False
 

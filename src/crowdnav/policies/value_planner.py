@@ -28,6 +28,8 @@ from crowdnav.sim.termination import Termination
 
 
 class Lookahead(NamedTuple):
+    """The planner's view of one batched decision: every action's score and its parts."""
+
     scores: np.ndarray  # (E, A) reward + discounted next value of every action
     rewards: np.ndarray  # (E, A)
     values: np.ndarray  # (E, A) V(s') of every action

@@ -11,6 +11,8 @@ from crowdnav.sim.registry import Registry, plain_config
 
 
 class Kinematics(Protocol):
+    """Turns a robot action into a velocity and a heading."""
+
     def apply(self, action: np.ndarray, heading: np.ndarray, v_pref: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Velocity (E, 2) m/s and heading (E,) rad after taking `action` (E, 2); a function of its
         arguments alone (see `crowdnav.sim.termination.Termination.__call__`)."""

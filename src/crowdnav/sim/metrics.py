@@ -16,6 +16,8 @@ FREEZE_SECONDS = 3.0  # standing this long away from its goal is freezing
 
 @dataclass(frozen=True)
 class EpisodeMetrics:
+    """The field's metrics of one recorded episode."""
+
     outcome: str  # name of the final outcome
     time: float  # seconds the episode lasted
     discounted_return: float  # sum_t gamma^(t * dt * v_pref) r_t, as CrowdNav

@@ -16,6 +16,9 @@ import numpy as np
 
 @dataclass(frozen=True)
 class OutcomeKind:
+    """One row of the outcome table: its code and name, whether it ends the episode, counts as a
+    success, or is the clock running out."""
+
     code: int
     name: str
     ends_episode: bool

@@ -32,6 +32,8 @@ class _Strict(BaseModel):
 
 
 class HumanSpec(_Strict):
+    """One human of a scenario file."""
+
     position: Vec2
     goal: Vec2
     velocity: Vec2 = (0.0, 0.0)
@@ -41,6 +43,8 @@ class HumanSpec(_Strict):
 
 
 class RobotSpec(_Strict):
+    """The robot of a scenario file and the policy that drives it."""
+
     position: Vec2
     goal: Vec2
     radius: PositiveFloat = 0.3

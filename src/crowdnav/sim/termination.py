@@ -15,6 +15,8 @@ TIME_EPS = 1e-9  # seconds; float slack when comparing elapsed time with the lim
 
 
 class Termination(Protocol):
+    """Which outcome each step has (goal, collision, timeout, group intrusion, ...)."""
+
     def __call__(self, ctx: StepContext) -> np.ndarray:
         """Outcome codes (B,) int8 of the step; a function of `ctx` alone (a lookahead planner calls
         it on candidate steps)."""

@@ -41,11 +41,15 @@ class _Strict(BaseModel):
 
 
 class TrainStep(_Strict):
+    """A sweep's training command: a preset and field overrides."""
+
     preset: str | None = None  # the training preset (value networks: paper; PPO: default)
     set: dict[str, Any] = {}
 
 
 class EvaluateStep(_Strict):
+    """A sweep's evaluation: the setting, split, number of cases and overrides."""
+
     preset: str = "crowdnav"
     split: str = "test"
     episodes: PositiveInt | None = 100
@@ -53,6 +57,8 @@ class EvaluateStep(_Strict):
 
 
 class SweepSpec(_Strict):
+    """A sweep: its base command and the cells it varies."""
+
     policy: str = "orca"
     train: TrainStep | None = None
     evaluate: EvaluateStep = EvaluateStep()

@@ -174,6 +174,8 @@ def validate(robot: PPORobot, setting: SimConfig, episodes: int) -> dict[str, fl
 
 
 class RunState(BaseModel):
+    """Where a PPO run stands: what a resume needs besides the checkpoint's tensors."""
+
     steps: int = 0
     stage: int = 0
     stage_start: int = 0  # steps when the current stage began

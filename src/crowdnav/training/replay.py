@@ -15,6 +15,8 @@ import torch
 
 
 class Batch(NamedTuple):
+    """A minibatch of joint states and their value targets."""
+
     robot: np.ndarray  # (B, robot_dim)
     humans: np.ndarray  # (B, N, human_dim)
     mask: np.ndarray  # (B, N)

@@ -33,6 +33,8 @@ OUTCOME_RATES = {"success_rate": "success", "collision_rate": "collision", "time
 
 @dataclass(frozen=True)
 class ReportRun:
+    """One run shown in a report: its name, directory and what was read from it."""
+
     name: str
     path: Path
     evaluation: EvaluationRun | None

@@ -11,6 +11,8 @@ from crowdnav.sim.step_context import StepContext
 
 
 class RewardFn(Protocol):
+    """A step's reward (and its named terms) from the step context and outcome."""
+
     def __call__(self, ctx: StepContext, outcome: np.ndarray) -> tuple[np.ndarray, dict[str, np.ndarray]]:
         """Reward (B,) of each step given its context and outcome codes (B,), and its named terms (B,);
         a function of its arguments alone (see `Termination.__call__`)."""

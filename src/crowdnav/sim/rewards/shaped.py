@@ -22,6 +22,8 @@ from crowdnav.sim.step_context import StepContext
 
 
 class ShapedRewardConfig(ComponentConfig):
+    """The fields the group-navigation study's shaped rewards share."""
+
     c_prog: float = Field(1.0, ge=0.0)  # per metre of progress toward the goal
     c_goal: float = Field(5.0, ge=0.0)
     c_coll: float = Field(5.0, ge=0.0)  # per human in contact
@@ -56,6 +58,8 @@ def common_terms(config: ShapedRewardConfig, ctx: StepContext, outcome: np.ndarr
 
 
 class ProgressReward:
+    """GroupNav's eq. 4: progress, goal, collision, group and discomfort terms."""
+
     def __init__(self, config: ProgressRewardConfig) -> None:
         self.config = config
 
@@ -68,6 +72,8 @@ class ProgressReward:
 
 
 class SmoothAvoidReward:
+    """GroupNav's eq. 8: the discomfort term replaced by a penalty over every human."""
+
     def __init__(self, config: SmoothAvoidRewardConfig) -> None:
         self.config = config
 
