@@ -14,13 +14,10 @@ from __future__ import annotations
 import argparse
 import time
 
-from crowdnav.envs.rollout import run_episodes
 from crowdnav.evaluation.artifacts import machine_description as machine
-from crowdnav.evaluation.summary import summarize
+from crowdnav.evaluation.evaluate import evaluate, split_seeds
 from crowdnav.policies import make_policy
 from crowdnav.presets import load_preset
-from crowdnav.sim.metrics import episode_metrics
-from crowdnav.sim.splits import case_seed
 
 SCENES = ("eth", "hotel", "zara1", "zara2", "univ")
 POLICIES = ("orca", "social_force", "sarl", "lm_sarl", "ppo", "ppo_group")
@@ -38,16 +35,19 @@ def main() -> None:
     print(f"machine: {machine()}, {time.strftime('%Y-%m-%d')}, {args.episodes} test windows per scene")
     print("\n| scene | humans | policy | " + " | ".join(c.replace("_", " ") for c in COLUMNS) + " |")
     print("|---|---|---|" + "---|" * len(COLUMNS))
+    success: dict[tuple[str, str], list[float]] = {}
     for scene in args.scenes:
         for humans in args.humans:
             config = load_preset(scene, {"human_model": HUMANS[humans]})
-            seeds = [case_seed(config.splits, "test", k) for k in range(args.episodes)]
+            seeds = split_seeds(config, "test", args.episodes)
             for policy in args.policies:
-                robot = make_policy(policy, config)
-                records = run_episodes(config, lambda: robot, seeds, progress=False)
-                s = summarize([episode_metrics(r, config.gamma, config.discomfort_dist) for r in records])
+                s = evaluate(config, make_policy(policy, config), seeds, progress=False).summary
+                success.setdefault((humans, policy), []).append(s["success_rate"].value)
                 print(f"| {scene} | {humans} | {policy} | " + " | ".join(
                     f"{s[c].value:.2f} [{s[c].low:.2f}, {s[c].high:.2f}]" for c in COLUMNS) + " |", flush=True)
+    print(f"\nmean success over {', '.join(args.scenes)}:")
+    for (humans, policy), values in success.items():
+        print(f"  {humans:<9}{policy:<14}{sum(values) / len(values):.2f}")
 
 
 if __name__ == "__main__":

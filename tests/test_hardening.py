@@ -191,7 +191,7 @@ def test_a_sweep_cell_whose_model_changed_is_evaluated_again(tmp_path, capsys, m
     result = next((tmp_path / "out" / "cells").glob("*/result.json"))
     first = result.stat().st_mtime_ns
     assert main(args) == 0 and result.stat().st_mtime_ns == first  # same weights: the cell stays done
-    shutil.copy(pretrained_path("lm_sarl").with_name("sarl.pt"), tmp_path / "model.pt")  # (the same file again)
+    shutil.copy(pretrained_path("sarl"), tmp_path / "model.pt")  # the same bytes written again: still done
     assert main(args) == 0 and result.stat().st_mtime_ns == first
     data = (tmp_path / "model.pt").read_bytes()
     (tmp_path / "model.pt").write_bytes(data + b"\0")  # other bytes (torch ignores the trailing zero)

@@ -168,7 +168,7 @@ def test_sets(predictor: str, data: str | Path) -> dict[str, Realism]:
         people = sum(r.people for r in parts)
 
         def pooled(field: str) -> float:
-            return sum(getattr(r, field) * r.people for r in parts) / people  # noqa: B023
+            return sum(getattr(r, field) * r.people for r in parts) / people
 
         out[scene] = Realism(predictor, pooled("ade"), pooled("fde"), pooled("false_contacts"), people,
                              sum(r.windows for r in parts))

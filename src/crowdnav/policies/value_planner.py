@@ -106,16 +106,17 @@ class ValuePlanner:
         next_humans = self.transition.next_humans(obs, dt)
         # Slots no env fills (padding up to the setting's largest crowd) are left out of the
         # network's pass: it masks them anyway, and they can outnumber the humans present.
-        slots = np.flatnonzero(mask.any(axis=0)) if not mask.all() else np.arange(n)
+        filled = mask.any(axis=0)
+        if not filled.all():
+            humans, next_humans, mask = humans[:, filled], next_humans[:, filled], mask[:, filled]
         attention = None
         with torch.inference_mode():
-            values = evaluate_states(self.network, next_robot, next_humans[:, slots], mask[:, slots],
-                                     robots_per_crowd=a)["value"]
+            values = evaluate_states(self.network, next_robot, next_humans, mask, robots_per_crowd=a)["value"]
             if with_attention:
-                now = evaluate_states(self.network, obs["robot"], humans[:, slots], mask[:, slots])
+                now = evaluate_states(self.network, obs["robot"], humans, mask)
                 if "attention" in now:
                     attention = np.zeros((e, n), dtype=np.float32)
-                    attention[:, slots] = now["attention"].numpy()
+                    attention[:, filled] = now["attention"].numpy()
         values = values.numpy().astype(np.float64).reshape(e, a)
         discount = self.gamma ** (dt * robot["v_pref"])[:, None]
         rewards = rewards.reshape(e, a)

@@ -20,10 +20,11 @@ class ReplayHumans:
         points = state.human_track.shape[2]
         if not points:
             raise ValueError("human model 'replay' needs a scenario with recorded tracks (type: recorded)")
-        k = np.minimum(np.rint(state.time / time_step).astype(np.int64) + 1, points - 1)  # each env's next step
-        ahead = np.take_along_axis(state.human_track, k[:, None, None, None], axis=2)[:, :, 0]  # (E, N, 2)
-        ahead = np.where((np.rint(state.time / time_step) + 1 < points)[:, None, None], ahead, np.nan)
-        target = np.where(np.isfinite(ahead[..., :1]), ahead, state.human_goal)
+        following = np.rint(state.time / time_step).astype(np.int64) + 1  # each env's next step
+        index = np.minimum(following, points - 1)[:, None, None, None]
+        ahead = np.take_along_axis(state.human_track, index, axis=2)[:, :, 0]  # (E, N, 2)
+        on_track = (following < points)[:, None] & np.isfinite(ahead[..., 0])
+        target = np.where(on_track[..., None], ahead, state.human_goal)
         velocity = (target - state.human_position) / time_step
         return np.where(state.human_active[..., None] & running[:, None, None], velocity, 0.0)
 

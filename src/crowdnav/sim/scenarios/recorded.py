@@ -78,14 +78,11 @@ class Recorded:
         r = self.recording
         self.window_points = int(np.floor(config.window / r.step + 1e-9)) + 1
         self.track_duration = (self.window_points - 1) * r.step
-        present = r.present
-        ever = present.any(axis=0)
-        first, last = present.argmax(axis=0), present.shape[0] - 1 - present[::-1].argmax(axis=0)
-        self.first, self.last = np.where(ever, first, -1), np.where(ever, last, -2)
         self.ranges = {split: self._starts(split) for split in STRETCHES}
-        starts = np.arange(present.shape[0])
-        overlapping = (self.first[None] <= starts[:, None] + self.window_points - 1) & (self.last[None] >= starts[:, None])
-        self.max_humans = int(overlapping.sum(axis=1).max())
+        present = r.present  # (everyone in a recording is in it at least once)
+        first, last = present.argmax(axis=0), present.shape[0] - 1 - present[::-1].argmax(axis=0)
+        starts = np.arange(present.shape[0])[:, None]
+        self.max_humans = int(((first <= starts + self.window_points - 1) & (last >= starts)).sum(axis=1).max())
         self.walls = r.walls if config.walls else np.zeros((0, 4))
         self.max_walls = int(self.walls.shape[0])
         points, moving = r.position[present], r.velocity[present]
