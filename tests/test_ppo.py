@@ -233,3 +233,31 @@ def test_a_finished_run_trains_longer_on_resume_with_more_steps_and_nothing_else
     assert "total_steps: 2048" in (tmp_path / "train_config.yaml").read_text()
     with pytest.raises(ValueError, match="only --set total_steps=N may differ"):
         train_ppo(longer.model_copy(update={"learning_rate": 1e-3}), tmp_path, resume=True, progress=False)
+
+
+def test_a_run_cloned_from_the_ceiling_picks_its_actions_and_keeps_its_demonstrations(tmp_path):
+    from crowdnav.training.imitation import DEMONSTRATIONS_FILE, collect_demonstrations
+    from crowdnav.training.ppo import make_venv, new_model
+
+    imitation = {"steps": 256, "horizon": 1.0, "epochs": 40, "batch_size": 64}
+    config = load_ppo_config("smoke", "ppo_group", {"imitation": imitation, "total_steps": 512, "val_episodes": 4})
+    data = collect_demonstrations(make_venv(config, 0), 256, 1.0, config.gamma, config.seed, progress=False)
+    fresh = new_model(config, make_venv(config, 0)).policy
+
+    def agreement(policy) -> float:
+        obs = {k: torch.as_tensor(data[k]) for k in policy.observation_space.spaces}
+        with torch.no_grad():
+            return float((policy.get_distribution(obs).mode().numpy() == data["action"]).mean())
+
+    train_ppo(config, tmp_path, progress=False, stop_after=0)
+    saved = np.load(tmp_path / DEMONSTRATIONS_FILE)
+    np.testing.assert_array_equal(saved["action"], data["action"])  # the same decisions, seeded by the run
+    np.testing.assert_array_equal(saved["groups"], data["groups"])
+    rows = (tmp_path / "metrics.csv").read_text().splitlines()
+    assert rows[1].startswith("imitation,0,")  # the cloned policy is validated before PPO's first step
+    cloned = make_policy("ppo_group", config.target_setting(), model=tmp_path / "model.pt").policy
+    assert agreement(cloned) > max(0.5, agreement(fresh) + 0.3)
+    # The ceiling chose among the lattice's actions, not always the same one.
+    assert len(np.unique(data["action"])) > 3
+    with pytest.raises(ValueError, match="needs action_type 'discrete'"):
+        load_ppo_config("smoke", "ppo_group", {"imitation": imitation, "action_type": "continuous"})

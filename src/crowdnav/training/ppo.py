@@ -39,6 +39,7 @@ from crowdnav.sim.metrics import episode_metrics
 from crowdnav.sim.splits import case_seed
 from crowdnav.training.checkpoint import read_checkpoint
 from crowdnav.training.divergence import check_finite
+from crowdnav.training.imitation import ImitationConfig, clone, load_or_collect
 from crowdnav.training.run_log import RunLog
 
 log = logging.getLogger(__name__)
@@ -95,6 +96,8 @@ class PPOConfig(BaseModel):
     # Start from trained weights instead of random ones: a model file or training directory of the
     # same policy, or "pretrained" for the shipped model (fine-tuning, e.g. to other crowd sizes).
     init_model: str | None = None
+    # Before PPO, clone the privileged ceiling's decisions on the first stage into the actor and critic.
+    imitation: ImitationConfig | None = None
 
     @model_validator(mode="after")
     def _rollout_fits(self) -> PPOConfig:
@@ -102,6 +105,12 @@ class PPOConfig(BaseModel):
         if rollout > self.total_steps:
             raise ValueError(f"one rollout (num_envs={self.num_envs} x n_steps={self.n_steps} = {rollout} steps) is "
                              f"longer than the whole run (total_steps={self.total_steps}): use fewer envs or more steps")
+        return self
+
+    @model_validator(mode="after")
+    def _imitation_acts_on_the_lattice(self) -> PPOConfig:
+        if self.imitation is not None and self.action_type != "discrete":
+            raise ValueError("imitation clones the ceiling's lattice actions: it needs action_type 'discrete'")
         return self
 
     @property
@@ -134,6 +143,12 @@ PPO_PRESETS: dict[str, dict[str, Any]] = {
     "density_finetune": {"env_preset": "group_strict_ladder", "init_model": "pretrained", "num_envs": 128,
                          "n_steps": 128, "batch_size": 4096, "total_steps": 3_000_000, "learning_rate": 1e-4,
                          "learning_rate_final": 1e-5, "val_every_steps": 250_000, "val_episodes": 240},
+    # The ceiling's decisions across crowd sizes cloned first, then PPO at a low rate with collisions and
+    # intrusions penalised above the progress of a whole crossing.
+    "density_imitation": {"env_preset": "group_strict_ladder", "imitation": {"steps": 131_072}, "num_envs": 128,
+                          "n_steps": 128, "batch_size": 4096, "total_steps": 2_000_000, "learning_rate": 5e-5,
+                          "learning_rate_final": 5e-6, "reward": {"type": "progress", "c_coll": 15, "c_group": 15},
+                          "val_every_steps": 250_000, "val_episodes": 240},
     "smoke": {"num_envs": 8, "total_steps": 2048, "n_steps": 64, "batch_size": 256, "n_epochs": 2,
               "val_every_steps": 1024, "val_episodes": 10},
 }
@@ -219,29 +234,37 @@ class RunCallback(BaseCallback):
         if s.steps < s.next_val and s.steps < c.total_steps:
             return
         s.next_val = s.steps + c.val_every_steps
-        row: dict[str, Any] = {"phase": "ppo", "steps": s.steps, "stage": self.stage_name()}
-        row |= validate(self.robot(), c.target_setting(), c.val_episodes)
+        row = self.validate_and_keep("ppo")
         stage = c.curriculum[s.stage] if s.stage < len(c.curriculum) else None
         promote = stage is not None and stage.max_steps is not None and s.steps - s.stage_start >= stage.max_steps
         if stage is not None and stage.promote_success is not None:
-            in_stage = validate(self.robot(), c.stage_setting(s.stage).model_copy(
-                update={"reward": c.target_setting().reward}), c.val_episodes)
-            row["stage_success"] = in_stage["val_success"]
-            promote |= in_stage["val_success"] >= stage.promote_success
-        check_finite(self.model.policy)
-        score = row["val_success"] * 1000 + row["val_return"]
-        if score > s.best:
-            s.best = score
-            save_atomic({"policy": c.policy, "state_dict": on_cpu(self.model.policy.state_dict()),
-                         "info": model_info(self.model, c, {k: v for k, v in row.items() if k != "phase"})},
-                        self.out / MODEL_FILE)
-        row["seconds"] = round(s.seconds, 1)
-        self.run_log.append(row)
-        self.bar.set_postfix(val_success=row["val_success"], stage=row["stage"])
+            promote |= row["stage_success"] >= stage.promote_success
         if promote:
             self.advance()
         self.pending = True
         self.clock = time.perf_counter()
+
+    def validate_and_keep(self, phase: str, extra: dict[str, Any] | None = None) -> dict[str, Any]:
+        """Validate the current policy, keep it as model.pt if it is the best so far, log the row."""
+        c, s = self.config, self.state
+        row: dict[str, Any] = {"phase": phase, "steps": s.steps, "stage": self.stage_name()}
+        row |= validate(self.robot(), c.target_setting(), c.val_episodes)
+        stage = c.curriculum[s.stage] if s.stage < len(c.curriculum) else None
+        if stage is not None and stage.promote_success is not None:
+            in_stage = validate(self.robot(), c.stage_setting(s.stage).model_copy(
+                update={"reward": c.target_setting().reward}), c.val_episodes)
+            row["stage_success"] = in_stage["val_success"]
+        check_finite(self.model.policy)
+        score = row["val_success"] * 1000 + row["val_return"]
+        if score > s.best:
+            s.best = score
+            info = {k: v for k, v in row.items() if k != "phase"} | (extra or {})
+            save_atomic({"policy": c.policy, "state_dict": on_cpu(self.model.policy.state_dict()),
+                         "info": model_info(self.model, c, info)}, self.out / MODEL_FILE)
+        row["seconds"] = round(s.seconds, 1)
+        self.run_log.append(row)
+        self.bar.set_postfix(val_success=row["val_success"], stage=row["stage"])
+        return row
 
     def _on_rollout_start(self) -> None:
         if self.pending:
@@ -414,6 +437,16 @@ def train_ppo(config: PPOConfig, out_dir: str | Path, resume: bool = False, prog
     run_log = RunLog(out, tensorboard, PPO_LOG_FIELDS, step_field="steps")
     run_log.keep_until(state.steps if state.steps else -1)  # rows after the checkpoint are logged again
     callback = RunCallback(config, out, venv, state, run_log, progress)
+    if config.imitation is not None and state.steps == 0:
+        callback.init_callback(model)
+        started = time.perf_counter()
+        data = load_or_collect(out, venv, config.imitation, config.gamma, config.seed, progress)
+        fit = clone(model.policy, data, config.imitation, config.seed, progress)
+        state.seconds += time.perf_counter() - started
+        log.info("imitation: %d decisions of the ceiling cloned (agreement %.2f)", len(data["action"]),
+                 fit["agreement"])
+        callback.validate_and_keep("imitation", {"imitation_" + k: v for k, v in fit.items()})
+        callback.clock = time.perf_counter()
     remaining = config.total_steps - state.steps
     if stop_after is not None:
         remaining = min(remaining, max(0, stop_after - state.steps))
