@@ -148,7 +148,7 @@ PPO_PRESETS: dict[str, dict[str, Any]] = {
     "density_imitation": {"env_preset": "group_strict_ladder", "imitation": {"steps": 131_072}, "num_envs": 128,
                           "n_steps": 128, "batch_size": 4096, "total_steps": 2_000_000, "learning_rate": 5e-5,
                           "learning_rate_final": 5e-6, "reward": {"type": "progress", "c_coll": 15, "c_group": 15},
-                          "val_every_steps": 250_000, "val_episodes": 240},
+                          "val_every_steps": 131_072, "val_episodes": 240},
     "smoke": {"num_envs": 8, "total_steps": 2048, "n_steps": 64, "batch_size": 256, "n_epochs": 2,
               "val_every_steps": 1024, "val_episodes": 10},
 }
