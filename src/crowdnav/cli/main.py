@@ -30,6 +30,8 @@ def check_policy_options(args: argparse.Namespace) -> None:
         raise ValueError(f"--model applies to learned policies only; {args.policy} is scripted")
     if args.lookahead is not None and args.policy not in LEARNED_POLICIES:
         raise ValueError(f"--lookahead applies to the value-network planners ({', '.join(LEARNED_POLICIES)}) only")
+    if getattr(args, "predictor_model", None) is not None and args.lookahead != "learned":
+        raise ValueError("--predictor-model applies to --lookahead learned only")
     if args.threads is not None:
         if args.threads < 1:
             raise ValueError(f"--threads must be at least 1, got {args.threads}")
@@ -79,7 +81,10 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
         config = load_preset(args.preset, overrides)
         seeds = split_seeds(config, args.split, args.episodes)
         set_torch_threads(args)
-        policy = make_policy(args.policy, config, args.safety_space, args.model, args.lookahead)  # fails fast
+        lookahead = args.lookahead
+        if args.predictor_model is not None:
+            lookahead = {"type": "learned", "model": args.predictor_model}
+        policy = make_policy(args.policy, config, args.safety_space, args.model, lookahead)  # fails fast
         announce_first_run()
         result = evaluate(config, policy, seeds, batch_size=args.batch_size, progress=not args.quiet)
     except ValueError as err:  # also a crowd that does not fit its scenario
@@ -95,6 +100,8 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
             "safety_space": args.safety_space, "model": args.model,
             "model_sha256": getattr(policy, "model_sha256", None),
             "lookahead": getattr(getattr(policy, "transition", None), "name", None),
+            "lookahead_model": args.predictor_model,
+            "lookahead_sha256": getattr(getattr(policy, "transition", None), "model_sha256", None),
             "torch_threads": None if args.policy in SCRIPTED_POLICIES else args.threads or 1})
         print(f"wrote {out / 'summary.json'}, {out / 'episodes.csv'} and {len(seeds)} records in {out / 'episodes'}")
     return 0
@@ -111,7 +118,8 @@ def cmd_train(args: argparse.Namespace) -> int:
                              progress=not args.quiet, tensorboard=args.tensorboard, device=args.device)
     except ValueError as err:
         return _fail(str(err))
-    print(f"wrote {model} (best on validation), {Path(args.out) / 'metrics.csv'} and the checkpoint")
+    kept = " and the checkpoint" if any(Path(args.out).glob("checkpoint*")) else ""
+    print(f"wrote {model} (best on validation), {Path(args.out) / 'metrics.csv'}{kept}")
     return 0
 
 
@@ -301,6 +309,7 @@ def build_parsers() -> tuple[argparse.ArgumentParser, dict[str, argparse.Argumen
     """The `crowdnav` parser and each subcommand's (for the documentation's command reference)."""
     from crowdnav import __version__
     from crowdnav.policies import LEARNED_POLICIES, POLICIES, PPO_NAMES
+    from crowdnav.policies.transition import PREDICTORS
     from crowdnav.sim.scenarios import SCENARIOS
     from crowdnav.sim.splits import SPLITS
 
@@ -329,8 +338,11 @@ def build_parsers() -> tuple[argparse.ArgumentParser, dict[str, argparse.Argumen
     ev.add_argument("--safety-space", type=float, default=0.0, help="ORCA robot's extra radius (m)")
     ev.add_argument("--model", default=None, help="learned policies: model file or training directory "
                     "(default: the model shipped with crowdnav)")
-    ev.add_argument("--lookahead", default=None, choices=("simulator", "constant_velocity"),
-                    help="learned policies: how the planner predicts the humans (default: as the model was trained)")
+    ev.add_argument("--lookahead", default=None, choices=PREDICTORS.names(),
+                    help="learned policies: how the planner predicts the humans (default: as the model was trained); "
+                         "learned: the network shipped with crowdnav (train one with `crowdnav train --policy predictor`)")
+    ev.add_argument("--predictor-model", default=None, metavar="PATH",
+                    help="with --lookahead learned: a predictor.pt or its training directory (default: the shipped one)")
     ev.add_argument("--batch-size", type=int, default=100, help="envs stepped together")
     ev.add_argument("--threads", type=int, default=None,
                     help="torch threads for learned policies (default 1: fastest for these small networks, "
@@ -341,9 +353,11 @@ def build_parsers() -> tuple[argparse.ArgumentParser, dict[str, argparse.Argumen
     ev.set_defaults(func=cmd_evaluate)
 
     tr = command("train", help="train a value network (imitation of ORCA, then TD learning) or a PPO robot")
-    tr.add_argument("--policy", required=True, choices=LEARNED_POLICIES + PPO_NAMES)
+    tr.add_argument("--policy", required=True, choices=[*LEARNED_POLICIES, *PPO_NAMES, "predictor"],
+                    help="a robot to train, or predictor: the lookahead's learned predictor of the humans")
     tr.add_argument("--preset", default=None, help="training recipe: paper (default), fresh, fast, smoke for "
-                    "value networks; default, curriculum, smoke for PPO")
+                    "value networks; default, curriculum, density, density_finetune, density_imitation, smoke for "
+                    "PPO; default, smoke for the predictor")
     tr.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                     help="override a training field, e.g. --set rl_episodes=2000 or --set env_preset=square_crossing")
     tr.add_argument("--out", required=True, help="run directory (model.pt, checkpoint.pt, metrics.csv)")

@@ -99,6 +99,14 @@ def fill_layout(robot_position, robot_velocity, robot_radius, robot_goal, robot_
             humans[b, i, 4] = human_radius[b, i] if active else 0.0
 
 
+def humans_after_step(humans: np.ndarray, velocity: np.ndarray, time_step: float) -> np.ndarray:
+    """Observed humans (..., N, 5) after a step at `velocity` (..., N, 2), which becomes their velocity."""
+    out = humans.copy()
+    out[..., HUMAN.position] += velocity * time_step
+    out[..., HUMAN.velocity] = velocity
+    return out
+
+
 def wall_fields(walls: np.ndarray, wall_active: np.ndarray) -> dict[str, np.ndarray]:
     """The "walls" (..., W, 4) and "wall_mask" (..., W) fields, inactive walls zeroed."""
     return {"walls": np.where(wall_active[..., None], walls, 0.0), "wall_mask": wall_active.astype(np.int8)}

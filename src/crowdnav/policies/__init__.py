@@ -11,7 +11,7 @@ from crowdnav.policies.model_files import ModelFileError, pretrained_path
 from crowdnav.policies.orca_robot import ORCARobot
 from crowdnav.policies.social_force_robot import SocialForceRobot
 from crowdnav.policies.straight_line import StraightLineRobot
-from crowdnav.policies.transition import TransitionName
+from crowdnav.policies.transition import make_transition
 from crowdnav.sim.config import SimConfig
 from crowdnav.sim.humans import ORCAConfig, SocialForceConfig, orca_params
 from crowdnav.sim.registry import ComponentConfig, Registry, plain_config
@@ -46,7 +46,7 @@ def _linear(_: ComponentConfig, config: SimConfig, **__: Any) -> StraightLineRob
 
 def _learned(name: str) -> Callable[..., ValuePlanner]:
     def build(_: ComponentConfig, config: SimConfig, model: str | Path | None = None,
-              lookahead: TransitionName | None = None, components: Components | None = None, **__: Any) -> ValuePlanner:
+              lookahead: str | dict[str, Any] | None = None, components: Components | None = None, **__: Any) -> ValuePlanner:
         return load_planner(name, config, model, lookahead, components)
 
     return build
@@ -87,7 +87,7 @@ for _name in PPO_NAMES:
 
 
 def make_policy(name: str, config: SimConfig, safety_space: float = 0.0, model: str | Path | None = None,
-                lookahead: TransitionName | None = None, components: Components | None = None) -> RobotPolicy:
+                lookahead: str | dict[str, Any] | None = None, components: Components | None = None) -> RobotPolicy:
     """A robot policy for the given setting.
 
     'orca' and 'social_force' use the humans' parameters when the humans walk by that model;
@@ -102,7 +102,7 @@ def make_policy(name: str, config: SimConfig, safety_space: float = 0.0, model: 
 
 
 def load_planner(name: str, config: SimConfig, model: str | Path | None = None,
-                 lookahead: TransitionName | None = None, components: Components | None = None) -> ValuePlanner:
+                 lookahead: str | dict[str, Any] | None = None, components: Components | None = None) -> ValuePlanner:
     from crowdnav.policies.model_files import (
         load_model,  # torch only for the learned robots
     )
@@ -119,7 +119,8 @@ def load_planner(name: str, config: SimConfig, model: str | Path | None = None,
     lookahead = lookahead or info.get("train_config", {}).get("lookahead", "constant_velocity")
     c = components or Components()
     planner = ValuePlanner(network, config.time_step, config.gamma, c.reward or make_reward(config),
-                           c.termination or make_termination(config), config.robot.v_pref, transition=lookahead)
+                           c.termination or make_termination(config), config.robot.v_pref,
+                           transition=make_transition(lookahead, config))
     planner.model_sha256 = info["sha256"]  # which weights it plays (a training run may replace model.pt)
     return planner
 

@@ -21,7 +21,7 @@ from crowdnav.envs.observation import HUMAN, ROBOT
 from crowdnav.envs.rollout import Decision
 from crowdnav.policies.base import alone_to_goal, robot_fields
 from crowdnav.policies.features import joint_features
-from crowdnav.policies.transition import TransitionModel, TransitionName, make_transition
+from crowdnav.policies.transition import TransitionModel, make_transition
 from crowdnav.sim.rewards import RewardFn
 from crowdnav.sim.step_context import step_context
 from crowdnav.sim.termination import Termination
@@ -63,7 +63,7 @@ class ValuePlanner:
 
     def __init__(self, network: nn.Module, time_step: float, gamma: float, reward_fn: RewardFn,
                  termination: Termination, v_pref: float = 1.0, epsilon: float = 0.0,
-                 rng: np.random.Generator | None = None, transition: TransitionName = "constant_velocity") -> None:
+                 rng: np.random.Generator | None = None, transition: str | TransitionModel = "constant_velocity") -> None:
         self.network = network
         self.transition: TransitionModel = make_transition(transition)
         self.time_step = time_step

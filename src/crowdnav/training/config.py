@@ -4,9 +4,19 @@ from __future__ import annotations
 
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, PositiveInt, ValidationError, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    PositiveFloat,
+    PositiveInt,
+    ValidationError,
+    field_validator,
+    model_validator,
+)
 
 from crowdnav.policies.features import MapLayout
+from crowdnav.policies.transition import PREDICTORS
 from crowdnav.presets import ConfigError, apply_overrides
 
 
@@ -29,7 +39,7 @@ class TrainConfig(BaseModel):
     il_safety_space: float = Field(0.15, ge=0.0)  # the ORCA demonstrator's extra radius, metres
     # How the planner predicts the humans: CrowdNav's query_env (the simulator's true step) or
     # constant velocity; the model keeps it, and evaluation uses the same by default.
-    lookahead: Literal["simulator", "constant_velocity"] = "simulator"
+    lookahead: str = "simulator"  # a registered predictor (crowdnav.policies.transition.PREDICTORS)
     # LM-SARL's local maps: channels kept apart (as the paper describes) or laid out as CrowdNav's
     # code does (see crowdnav.policies.features.local_maps).
     local_map_layout: MapLayout = "channels"
@@ -53,6 +63,11 @@ class TrainConfig(BaseModel):
     # Torch's intra-op threads while training. Results depend on it (float sums split differently),
     # and one thread is also the fastest on a loaded 2-core machine; every documented run used 1.
     torch_threads: PositiveInt = 1
+
+    @field_validator("lookahead")
+    @classmethod
+    def _known_predictor(cls, name: str) -> str:
+        return PREDICTORS.check(name)
 
     @model_validator(mode="after")
     def _map_layout_needs_maps(self) -> TrainConfig:

@@ -19,6 +19,12 @@ def train_policy(policy: str, preset: str | None, overrides: dict[str, Any], out
     resolved = resolve_device(device)
     if resume and not Path(out).is_dir():
         raise ValueError(f"--resume: {out} holds no run to continue (leave out --resume to start one there)")
+    if policy == "predictor":
+        from crowdnav.training.predictor import load_predictor_config, train_predictor
+
+        if resume:
+            raise ValueError("--resume: a predictor run has no checkpoint (it takes minutes); start it again")
+        return train_predictor(load_predictor_config(preset or "default", overrides), out, progress=progress)
     if policy in PPO_NAMES:
         from crowdnav.training.ppo import load_ppo_config, train_ppo  # Stable-Baselines3 only when asked for
 

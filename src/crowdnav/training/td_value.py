@@ -28,6 +28,7 @@ from crowdnav.policies import make_policy
 from crowdnav.policies.features import ROBOT_DIM, joint_features
 from crowdnav.policies.model_files import MODEL_FILE, save_atomic, save_model
 from crowdnav.policies.networks import make_network
+from crowdnav.policies.transition import make_transition
 from crowdnav.policies.value_planner import ValuePlanner, evaluate_states
 from crowdnav.presets import load_preset
 from crowdnav.sim.config import SimConfig
@@ -120,7 +121,7 @@ def make_planner(network: nn.Module, config: SimConfig, components: Components, 
     """The lookahead planner on `network`, scoring with the run's reward and termination."""
     return ValuePlanner(network, config.time_step, config.gamma, components.reward or make_reward(config),
                         components.termination or make_termination(config), config.robot.v_pref, rng=rng,
-                        transition=lookahead)
+                        transition=make_transition(lookahead, config))
 
 
 def validate(network: nn.Module, config: SimConfig, episodes: int, lookahead: str,
