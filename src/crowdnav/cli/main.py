@@ -7,6 +7,7 @@ import logging
 import os
 import sys
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -179,7 +180,7 @@ def cmd_render(args: argparse.Namespace) -> int:
         record = load_record(source)
     except (ValueError, FileNotFoundError) as err:
         return _fail(str(err))
-    notes = {"attention": record.attention} if record.attention is not None else {}  # recorded by evaluate
+    notes: dict[str, Any] = {"attention": record.attention} if record.attention is not None else {}  # recorded by evaluate
     if args.policy is not None:
         from crowdnav.evaluation.annotate import annotate
         from crowdnav.policies import load_planner
@@ -319,7 +320,7 @@ def build_parsers() -> tuple[argparse.ArgumentParser, dict[str, argparse.Argumen
     sub = parser.add_subparsers(dest="command", required=True)
     commands: dict[str, argparse.ArgumentParser] = {}
 
-    def command(name: str, **kwargs: str) -> argparse.ArgumentParser:
+    def command(name: str, **kwargs: Any) -> argparse.ArgumentParser:
         commands[name] = sub.add_parser(name, **kwargs)
         return commands[name]
 

@@ -121,7 +121,7 @@ class DefaultObservation:
     """The full per-human state in the world frame (see the module docstring)."""
 
     def space(self, max_humans: int, max_walls: int) -> spaces.Dict:
-        items = {
+        items: dict[str, spaces.Space] = {
             "robot": spaces.Box(-BIG, BIG, (len(ROBOT_FIELDS),), np.float64),
             "humans": spaces.Box(-BIG, BIG, (max_humans, len(HUMAN_FIELDS)), np.float64),
             "human_mask": mask_space(max_humans),

@@ -81,40 +81,48 @@ def run_batch(env: CrowdNavVectorEnv, policy: Actor, seeds: Sequence[int], max_s
     running = np.ones(num_envs, dtype=bool)
     end_step = np.full(num_envs, max_steps)
     final = np.full(num_envs, TIMEOUT, dtype=np.int8)
-    robot_pos, robot_vel, robot_heading = [s.robot_position.copy()], [s.robot_velocity.copy()], [s.robot_heading.copy()]
-    human_pos, human_vel, present = [s.human_position.copy()], [s.human_velocity.copy()], [s.human_active.copy()]
+    # Per step, stacked into (T + 1, E, ...) arrays once the batch has ended.
+    robot_pos_steps, robot_vel_steps = [s.robot_position.copy()], [s.robot_velocity.copy()]
+    robot_heading_steps = [s.robot_heading.copy()]
+    human_pos_steps, human_vel_steps, present_steps = [s.human_position.copy()], [s.human_velocity.copy()], [s.human_active.copy()]
     tracked = s.human_track.shape[2] > 0  # humans enter and leave: the records say who is there
-    rewards, gaps, outcomes, values, attention = [], [], [], [], []
+    reward_steps: list[np.ndarray] = []
+    gap_steps: list[np.ndarray] = []
+    outcome_steps: list[np.ndarray] = []
+    value_steps: list[np.ndarray] = []
+    attention_steps: list[np.ndarray | None] = []
     for step in range(max_steps):
         if not running.any():
             break
         action, decision = decide(policy, obs, record_decisions)
         if decision is not None:
-            values.append(decision.value)
-            attention.append(per_human(decision, s))
+            value_steps.append(decision.value)
+            attention_steps.append(per_human(decision, s))
         obs, reward, terminated, truncated, _ = env.step(action)
         result = env.last_step
-        robot_pos.append(s.robot_position.copy())
-        robot_vel.append(s.robot_velocity.copy())
-        robot_heading.append(s.robot_heading.copy())
-        human_pos.append(s.human_position.copy())
-        human_vel.append(s.human_velocity.copy())
-        present.append(s.human_active.copy())
-        rewards.append(reward)
-        gaps.append(result.min_gap)
-        outcomes.append(result.outcome)
+        assert result is not None
+        robot_pos_steps.append(s.robot_position.copy())
+        robot_vel_steps.append(s.robot_velocity.copy())
+        robot_heading_steps.append(s.robot_heading.copy())
+        human_pos_steps.append(s.human_position.copy())
+        human_vel_steps.append(s.human_velocity.copy())
+        present_steps.append(s.human_active.copy())
+        reward_steps.append(reward)
+        gap_steps.append(result.min_gap)
+        outcome_steps.append(result.outcome)
         done = running & (terminated | truncated)
         end_step[done] = step + 1
         final[done] = result.outcome[done]
         running &= ~done
     records = []
-    robot_pos, robot_vel, robot_heading = np.array(robot_pos), np.array(robot_vel), np.array(robot_heading)
-    human_pos, human_vel, present = np.array(human_pos), np.array(human_vel), np.array(present)
-    rewards = np.array(rewards, dtype=np.float64).reshape(-1, num_envs)  # (T, E), also for T = 0
-    gaps = np.array(gaps, dtype=np.float64).reshape(-1, num_envs)
-    outcomes = np.array(outcomes, dtype=np.int8).reshape(-1, num_envs)
-    values = np.array(values, dtype=np.float32) if values else None  # (T, E)
-    attention = np.array(attention, dtype=np.float32) if attention and attention[0] is not None else None  # (T, E, N)
+    robot_pos, robot_vel, robot_heading = np.array(robot_pos_steps), np.array(robot_vel_steps), np.array(robot_heading_steps)
+    human_pos, human_vel, present = np.array(human_pos_steps), np.array(human_vel_steps), np.array(present_steps)
+    rewards = np.array(reward_steps, dtype=np.float64).reshape(-1, num_envs)  # (T, E), also for T = 0
+    gaps = np.array(gap_steps, dtype=np.float64).reshape(-1, num_envs)
+    outcomes = np.array(outcome_steps, dtype=np.int8).reshape(-1, num_envs)
+    values = np.array(value_steps, dtype=np.float32) if value_steps else None  # (T, E)
+    attention = (np.array(attention_steps, dtype=np.float32) if attention_steps and attention_steps[0] is not None
+                 else None)  # (T, E, N)
     for env_id, seed in enumerate(seeds):
         t = int(end_step[env_id])
         active = present[: t + 1, env_id].any(axis=0) if tracked else s.human_active[env_id]

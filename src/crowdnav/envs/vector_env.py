@@ -199,6 +199,7 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
                 raise ValueError(f"actions must lie in [0, {len(self.actions)})")
             return self.actions[index]
         space = self.single_action_space
+        assert isinstance(space, gym.spaces.Box)
         action = np.asarray(actions, dtype=np.float64).reshape(self.num_envs, 2)
         if not np.isfinite(action).all():
             raise ValueError("robot action contains NaN or inf")

@@ -40,7 +40,8 @@ def _sources_key() -> str:
 def stamp_path() -> Path:
     """Where the stamp lies: numba's cache directory when one is set (NUMBA_CACHE_DIR), else the
     user's cache directory."""
-    root = Path(numba.config.CACHE_DIR) if numba.config.CACHE_DIR else Path(
+    cache_dir = getattr(numba.config, "CACHE_DIR", "")  # (set from NUMBA_CACHE_DIR when numba loads)
+    root = Path(cache_dir) if cache_dir else Path(
         os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "crowdnav"
     return root / f"kernels-{_sources_key()}.stamp"
 

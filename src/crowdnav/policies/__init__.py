@@ -29,13 +29,15 @@ LEARNED_POLICIES = ("cadrl", "lstm_rl", "sarl", "lm_sarl")
 @POLICIES.register(plain_config("orca", "The ORCA robot (CrowdNav's baseline)."))
 def _orca(_: ComponentConfig, config: SimConfig, safety_space: float = 0.0, **__: Any) -> ORCARobot:
     """ORCA with the humans' parameters when they walk by ORCA, CrowdNav's defaults otherwise."""
-    orca = config.human_model if config.human_model.type == "orca" else ORCAConfig()
+    human = config.human_model
+    orca = human if human.type == "orca" and isinstance(human, ORCAConfig) else ORCAConfig()
     return ORCARobot(config.time_step, orca_params(orca), safety_space, config.robot.kinematics.type)
 
 
 @POLICIES.register(plain_config("social_force", "A robot moved by the social force model."))
 def _social_force(_: ComponentConfig, config: SimConfig, **__: Any) -> SocialForceRobot:
-    sf = config.human_model if config.human_model.type == "social_force" else SocialForceConfig()
+    human = config.human_model
+    sf = human if human.type == "social_force" and isinstance(human, SocialForceConfig) else SocialForceConfig()
     return SocialForceRobot(config.time_step, sf, config.robot.kinematics.type)
 
 

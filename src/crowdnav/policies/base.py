@@ -42,7 +42,7 @@ def toward_goal(robot: np.ndarray) -> np.ndarray:
 def nobody_observed(obs: dict[str, np.ndarray]) -> np.ndarray:
     """(E,) envs whose observation holds no human (nor group) at all."""
     mask = obs["human_mask"] if "human_mask" in obs else obs["group_mask"]
-    return ~mask.astype(bool).any(axis=1)
+    return np.asarray(~mask.astype(bool).any(axis=1))
 
 
 def robot_fields(obs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:

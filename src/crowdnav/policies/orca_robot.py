@@ -45,6 +45,7 @@ class ORCARobot:
             key = walls.tobytes() + mask.tobytes()
             if key != self._walls_key:  # walls are static within episodes: rebuild rarely
                 self._walls_key, self._obstacles = key, build_obstacles(walls, mask)
+        assert self._obstacles is not None
         return self._obstacles
 
     def act(self, obs: dict[str, np.ndarray]) -> np.ndarray:

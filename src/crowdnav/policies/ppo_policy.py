@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import gymnasium as gym
 import numpy as np
@@ -61,12 +61,13 @@ class PPORobot:
     def decide(self, obs: dict[str, np.ndarray], report: bool = True) -> tuple[np.ndarray, Decision | None]:
         """`act`, with the critic's value of the state and the attention over the observed humans
         (or groups, for the reduced group state)."""
-        keys = self.policy.observation_space.spaces
+        keys = cast(gym.spaces.Dict, self.policy.observation_space).spaces
         device = self.policy.device  # (a model still on the GPU it trained on takes its inputs there)
         tensors = {k: torch.as_tensor(obs[k], dtype=torch.float32, device=device) for k in keys}
         with torch.inference_mode():
-            inputs = preprocess_obs(tensors, self.policy.observation_space)
-            features, attention = self.policy.pi_features_extractor.features_and_attention(inputs)
+            inputs = cast(dict[str, torch.Tensor], preprocess_obs(tensors, self.policy.observation_space))
+            extractor = cast(AttentionExtractor, self.policy.pi_features_extractor)
+            features, attention = extractor.features_and_attention(inputs)
             latent = self.policy.mlp_extractor.forward_actor(features)
             action = self.policy._get_action_dist_from_latent(latent).mode().cpu().numpy()
             decision = None

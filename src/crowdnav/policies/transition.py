@@ -17,7 +17,7 @@ section and the setting the planner acts in.
 
 from __future__ import annotations
 
-from typing import Literal, Protocol
+from typing import Any, Literal, Protocol
 
 import numpy as np
 
@@ -85,7 +85,8 @@ def _learned(config: LearnedPredictorConfig, setting: SimConfig | None) -> Trans
     return load_predictor(config.model, robot_visible=setting.robot.visible)
 
 
-def make_transition(name: str | ComponentConfig | TransitionModel, setting: SimConfig | None = None) -> TransitionModel:
+def make_transition(name: str | dict[str, Any] | ComponentConfig | TransitionModel,
+                    setting: SimConfig | None = None) -> TransitionModel:
     """The predictor `name` names (a name, a config section or a predictor itself) for planners
     acting in `setting`."""
     if hasattr(name, "next_humans"):

@@ -40,7 +40,7 @@ def evaluate_states(network: nn.Module, robot: np.ndarray, humans: np.ndarray, m
                     robots_per_crowd: int = 1) -> dict[str, torch.Tensor]:
     """Forward a batch of observation rows (B * robots_per_crowd, 9), (B, N, 5), (B, N) through
     the network (see `joint_features`)."""
-    self_state, human_states = joint_features(robot, humans, mask, network.local_map, robots_per_crowd)
+    self_state, human_states = joint_features(robot, humans, mask, getattr(network, "local_map", None), robots_per_crowd)
     mask = np.repeat(mask, robots_per_crowd, axis=0) if robots_per_crowd > 1 else mask
     return network(torch.as_tensor(self_state, dtype=torch.float32),
                    torch.as_tensor(human_states, dtype=torch.float32), torch.as_tensor(mask))
@@ -117,10 +117,10 @@ class ValuePlanner:
                 if "attention" in now:
                     attention = np.zeros((e, n), dtype=np.float32)
                     attention[:, filled] = now["attention"].numpy()
-        values = values.numpy().astype(np.float64).reshape(e, a)
+        next_values = values.numpy().astype(np.float64).reshape(e, a)
         discount = self.gamma ** (dt * robot["v_pref"])[:, None]
         rewards = rewards.reshape(e, a)
-        return Lookahead(rewards + discount * values, rewards, values, attention)
+        return Lookahead(rewards + discount * next_values, rewards, next_values, attention)
 
     def choose(self, look: Lookahead) -> np.ndarray:
         """Index (E,) of the chosen lattice action in each env: the best, or with probability

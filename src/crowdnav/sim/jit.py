@@ -7,6 +7,15 @@ batch on several threads.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import Any, TypeVar, cast
+
 from numba import njit
 
-kernel = njit(cache=True, nogil=True)
+F = TypeVar("F", bound=Callable[..., Any])
+_compile = njit(cache=True, nogil=True)
+
+
+def kernel(function: F) -> F:
+    """`function` compiled by numba (typed as itself, so that callers' arguments are checked)."""
+    return cast(F, _compile(function))

@@ -62,7 +62,7 @@ def write_npz_atomic(path: str | Path, arrays: dict[str, np.ndarray]) -> None:
     tmp = path.with_name(path.name + ".tmp.npz")
     data = npz_bytes(arrays)
     if data is None:
-        np.savez(tmp, **arrays)
+        np.savez(tmp, **arrays)  # type: ignore[arg-type]  # (numpy's stub types **kwds like allow_pickle)
     else:
         tmp.write_bytes(data)
     tmp.replace(path)

@@ -22,7 +22,7 @@ class ObstacleArrays(NamedTuple):
     """RVO2 obstacle vertices of E envs, padded to M vertices.
 
     point: (E, M, 2) vertex positions; direction: (E, M, 2) unit vector to the next vertex;
-    next_index, prev_index: (E, M) neighbouring vertices; convex: (E, M); count: (E,) vertices used.
+    next_index, prev_index: (E, M) neighbouring vertices; convex: (E, M); vertex_count: (E,) vertices used.
     """
 
     point: np.ndarray
@@ -30,7 +30,7 @@ class ObstacleArrays(NamedTuple):
     next_index: np.ndarray
     prev_index: np.ndarray
     convex: np.ndarray
-    count: np.ndarray
+    vertex_count: np.ndarray
 
 
 def _left_of(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> float:

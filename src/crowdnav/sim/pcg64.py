@@ -45,7 +45,7 @@ def generator_from_state(values: list[int]) -> np.random.Generator:
 def write_state(rng: np.random.Generator, words: np.ndarray, empty_buffer: bool = False) -> None:
     """Set the generator's state words; its buffered 32-bit half stays, unless `empty_buffer` (as
     PCG64's `advance` leaves it)."""
-    state = rng.bit_generator.state
+    state = dict(rng.bit_generator.state)
     state["state"] = {"state": (int(words[0]) << 64) | int(words[1]), "inc": (int(words[2]) << 64) | int(words[3])}
     if empty_buffer:
         state["has_uint32"], state["uinteger"] = 0, 0

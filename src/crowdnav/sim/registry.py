@@ -39,10 +39,10 @@ class ComponentConfig(BaseModel):
     type: str
 
 
-def plain_config(name: str, doc: str) -> type[ComponentConfig]:
+def plain_config(name: str, doc: str | None) -> type[ComponentConfig]:
     """The config section of a component without fields of its own."""
     model = create_model(f"{name.title().replace('_', '')}Config", __base__=ComponentConfig,
-                         type=(Literal[name], name))
+                         type=(Literal[name], name))  # type: ignore[arg-type]  # (a Literal of a name known at run time)
     model.__doc__ = doc
     return model
 
@@ -116,7 +116,7 @@ class Registry(Generic[T]):
                              f"of the {self.kind} {name!r} (its fields: {', '.join(fields) or 'none'})")
         return model.model_validate(value)
 
-    def build(self, config: ComponentConfig | str, *args: Any, **kwargs: Any) -> T:
+    def build(self, config: ComponentConfig | str | dict[str, Any], *args: Any, **kwargs: Any) -> T:
         """The component of a config (or a name, with its defaults), from its factory."""
         config = self.parse(config)
         return self._factories[config.type](config, *args, **kwargs)

@@ -24,7 +24,7 @@ class RobotConfig(BaseModel):
     radius: PositiveFloat = 0.3
     v_pref: PositiveFloat = 1.0
     visible: bool = False  # do humans react to the robot
-    kinematics: SerializeAsAny[ComponentConfig] = HolonomicConfig()  # registered in KINEMATICS
+    kinematics: SerializeAsAny[ComponentConfig] = HolonomicConfig(type="holonomic")  # registered in KINEMATICS
 
     @field_validator("kinematics", mode="before")
     @classmethod

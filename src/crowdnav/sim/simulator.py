@@ -119,7 +119,7 @@ class CrowdSimulator:
         self._planned = np.zeros_like(self.state.human_velocity)  # humans' velocities for the next step
         self._stale = np.ones(num_envs, dtype=bool)  # envs whose _planned is out of date
 
-    def reset(self, seeds: Sequence[int], env_ids: Sequence[int] | None = None) -> None:
+    def reset(self, seeds: Sequence[int], env_ids: Sequence[int] | np.ndarray | None = None) -> None:
         """Start a new episode in each of `env_ids` (all envs by default), drawn from its seed."""
         env_ids = list(range(self.num_envs)) if env_ids is None else list(env_ids)
         if len(seeds) != len(env_ids):

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
+from typing import Any
 
 import numpy as np
 
@@ -73,7 +74,7 @@ class WorldState:
         return int(self.human_position.shape[1])
 
     def copy(self) -> WorldState:
-        values = {}
+        values: dict[str, Any] = {}
         for f in fields(self):
             value = getattr(self, f.name)
             values[f.name] = ObstacleArrays(*(a.copy() for a in value)) if f.name == "obstacles" else value.copy()

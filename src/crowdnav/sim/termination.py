@@ -77,7 +77,7 @@ class GroupTerminationConfig(ComponentConfig):
 
 def intruding(ctx: StepContext) -> np.ndarray:
     """(B,) the robot's disc overlaps some group's space at the end of the step."""
-    return (ctx.group_gap < 0).any(axis=1) if ctx.group_gap.shape[1] else np.zeros(ctx.min_gap.shape, dtype=bool)
+    return np.asarray((ctx.group_gap < 0).any(axis=1)) if ctx.group_gap.shape[1] else np.zeros(ctx.min_gap.shape, dtype=bool)
 
 
 class GroupTermination:

@@ -112,7 +112,7 @@ def run_cell(spec_json: str, params: dict[str, Any], cell_dir: str, base: str) -
     summary = json.loads((out / "eval" / "summary.json").read_text())
     row = {**params, **{k: v for k, v in summary.items() if isinstance(v, (int, float)) or v is None}}
     if "model" in params:  # a cell is finished only while its model is these weights
-        row[MODEL_CHECKSUM] = robot.model_sha256
+        row[MODEL_CHECKSUM] = getattr(robot, "model_sha256", None)
     write_json_atomic(out / RESULT_FILE, row)
     (out / RUNNING_FILE).unlink()
     return row

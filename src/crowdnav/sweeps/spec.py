@@ -76,10 +76,10 @@ class SweepSpec(_Strict):
             for params in values if all(bundles) else [{key: None}]:
                 for name in params:
                     check_param(name)
-        product = []
-        for values in itertools.product(*self.grid.values()) if self.grid else []:
+        product: list[dict[str, Any]] = []
+        for combination in itertools.product(*self.grid.values()) if self.grid else []:
             cell: dict[str, Any] = {}
-            for key, value in zip(self.grid, values):
+            for key, value in zip(self.grid, combination):
                 cell.update(value if isinstance(value, dict) else {key: value})
             product.append(cell)
         for cell in self.cells:

@@ -148,16 +148,16 @@ def hashable(value: Any) -> Any:
     return json.dumps(value, sort_keys=True) if isinstance(value, (dict, list)) else value
 
 
-def mean_interval(values: list[float]) -> tuple[float, float, float]:
+def mean_interval(values: list[float | None]) -> tuple[float, float, float]:
     """Mean and a 95% Student t interval (the mean alone for fewer than two values)."""
-    values = [v for v in values if v is not None and not math.isnan(v)]
-    if not values:
+    known = [v for v in values if v is not None and not math.isnan(v)]
+    if not known:
         return math.nan, math.nan, math.nan
-    mean = float(np.mean(values))
-    if len(values) < 2:
+    mean = float(np.mean(known))
+    if len(known) < 2:
         return mean, mean, mean
-    t = t_975(len(values) - 1)
-    half = t * float(np.std(values, ddof=1)) / math.sqrt(len(values))
+    t = t_975(len(known) - 1)
+    half = t * float(np.std(known, ddof=1)) / math.sqrt(len(known))
     return mean, mean - half, mean + half
 
 

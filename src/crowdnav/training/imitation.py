@@ -13,7 +13,9 @@ from __future__ import annotations
 
 import logging
 from pathlib import Path
+from typing import cast
 
+import gymnasium as gym
 import numpy as np
 import torch
 from pydantic import BaseModel, ConfigDict, PositiveFloat, PositiveInt
@@ -54,7 +56,7 @@ def collect_demonstrations(venv: SB3VecEnv, steps: int, horizon: float, gamma: f
         raise ValueError("the ceiling's lattice differs from the env's actions")
     world = WorldObservation()
     venv.seed(seed)
-    obs = venv.reset()
+    obs = cast(dict[str, np.ndarray], venv.reset())
     rounds = -(-steps // venv.num_envs)
     kept: dict[str, list[np.ndarray]] = {k: [] for k in obs}
     actions, rewards, dones = [], [], []
@@ -63,7 +65,8 @@ def collect_demonstrations(venv: SB3VecEnv, steps: int, horizon: float, gamma: f
         index = np.argmin(((env.actions[None] - chosen[:, None]) ** 2).sum(-1), axis=1)
         for k, v in obs.items():
             kept[k].append(np.asarray(v, dtype=np.float32))
-        obs, reward, done, _ = venv.step(index)
+        step_obs, reward, done, _ = venv.step(index)
+        obs = cast(dict[str, np.ndarray], step_obs)
         actions.append(index)
         rewards.append(reward)
         dones.append(done)
@@ -91,7 +94,7 @@ def load_or_collect(out: Path, venv: SB3VecEnv, config: ImitationConfig, gamma: 
             return data
     data = collect_demonstrations(venv, config.steps, config.horizon, gamma, seed, progress)
     tmp = path.with_name(f".{path.name}.tmp.npz")
-    np.savez(tmp, **data)
+    np.savez(tmp, **data)  # type: ignore[arg-type]  # (numpy's stub types **kwds like allow_pickle)
     tmp.replace(path)
     return data
 
@@ -100,7 +103,7 @@ def clone(policy: ActorCriticPolicy, data: dict[str, np.ndarray], config: Imitat
           progress: bool = True) -> dict[str, float]:
     """Fit the actor to the demonstrations' actions and the critic to their returns, in place;
     returns the last epoch's mean losses and the actor's agreement with the ceiling."""
-    keys = list(policy.observation_space.spaces)
+    keys = list(cast(gym.spaces.Dict, policy.observation_space).spaces)
     device = policy.device
     tensors = {k: torch.as_tensor(data[k], device=device) for k in keys}
     action = torch.as_tensor(data["action"], device=device)

@@ -16,14 +16,16 @@ import logging
 import time
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any, Literal, cast
 
+import gymnasium as gym
 import numpy as np
 import torch
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, PositiveInt, ValidationError, model_validator
 from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.policies import MultiInputActorCriticPolicy
 from tqdm.auto import tqdm
 
 import crowdnav
@@ -201,8 +203,9 @@ class RunState(BaseModel):
 
 def model_info(model: PPO, config: PPOConfig, extra: dict[str, Any]) -> dict[str, Any]:
     obs_space = model.observation_space
-    n = int(model.action_space.n) if config.action_type == "discrete" else 0
-    return {"observation_shapes": {k: list(v.shape) for k, v in obs_space.spaces.items()}, "actions": n,
+    assert isinstance(obs_space, gym.spaces.Dict)
+    n = int(model.action_space.n) if isinstance(model.action_space, gym.spaces.Discrete) else 0
+    return {"observation_shapes": {k: list(v.shape or ()) for k, v in obs_space.spaces.items()}, "actions": n,
             "net_arch": list(config.net_arch), "ppo_config": config.model_dump(mode="json"), **extra}
 
 
@@ -222,8 +225,12 @@ class RunCallback(BaseCallback):
         self.bar.update(self.venv.num_envs)
         return True
 
+    @property
+    def ppo(self) -> PPO:
+        return cast(PPO, self.model)
+
     def robot(self) -> PPORobot:
-        return PPORobot(self.model.policy, self.config.observation, self.config.target_setting().robot.v_pref,
+        return PPORobot(cast(MultiInputActorCriticPolicy, self.model.policy), self.config.observation, self.config.target_setting().robot.v_pref,
                         self.config.action_type == "discrete")
 
     def _on_rollout_end(self) -> None:
@@ -260,7 +267,7 @@ class RunCallback(BaseCallback):
             s.best = score
             info = {k: v for k, v in row.items() if k != "phase"} | (extra or {})
             save_atomic({"policy": c.policy, "state_dict": on_cpu(self.model.policy.state_dict()),
-                         "info": model_info(self.model, c, info)}, self.out / MODEL_FILE)
+                         "info": model_info(self.ppo, c, info)}, self.out / MODEL_FILE)
         row["seconds"] = round(s.seconds, 1)
         self.run_log.append(row)
         self.bar.set_postfix(val_success=row["val_success"], stage=row["stage"])
@@ -285,7 +292,7 @@ class RunCallback(BaseCallback):
 
     def save_checkpoint(self) -> None:
         self.pending = False
-        save_atomic(checkpoint_state(self.model, self.venv, self.state), self.out / CHECKPOINT_FILE)
+        save_atomic(checkpoint_state(self.ppo, self.venv, self.state), self.out / CHECKPOINT_FILE)
         write_text_atomic(self.out / STATE_FILE, self.state.model_dump_json())
 
     def _on_training_end(self) -> None:
@@ -385,6 +392,7 @@ def load_initial_weights(model: PPO, config: PPOConfig) -> None:
     """The weights of `config.init_model` in `model`'s policy (the attention pools any number of
     humans, so a model trained with fewer observed slots fits)."""
     name = config.init_model
+    assert name is not None
     path = pretrained_path(config.policy) if name == "pretrained" else Path(name)
     data = read_model_file(path / MODEL_FILE if path.is_dir() else path, config.policy)
     try:

@@ -11,6 +11,7 @@ is kept as predictor.pt.
 from __future__ import annotations
 
 import logging
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -85,7 +86,7 @@ def rollout_steps(preset: str, split: str, episodes: int, progress: bool = True)
         chosen = seeds[offset::len(DRIVERS)]
         if not chosen:
             continue
-        records = run_episodes(setting, lambda driver=driver: make_policy(driver, setting), chosen, progress=progress)
+        records = run_episodes(setting, partial(make_policy, driver, setting), chosen, progress=progress)
         for record in records:
             obs = record_observations(record)
             obs["next_velocity"] = obs.pop(PRIVILEGED_KEY)

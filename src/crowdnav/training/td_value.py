@@ -60,7 +60,7 @@ def sim_configs(config: TrainConfig) -> tuple[SimConfig, SimConfig]:
 def record_features(network: nn.Module, record: EpisodeRecord) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     obs = record_observations(record)
     mask = obs["human_mask"].astype(bool)
-    robot, humans = joint_features(obs["robot"], obs["humans"], mask, network.local_map)
+    robot, humans = joint_features(obs["robot"], obs["humans"], mask, getattr(network, "local_map", None))
     return robot, humans, mask
 
 
@@ -93,6 +93,7 @@ def episode_samples(run: Run, record: EpisodeRecord, imitation: bool) -> Batch:
     def shifted(x: np.ndarray) -> np.ndarray:  # s_{t+1}; the last row is unused (discount 0)
         return np.concatenate([x[1:], x[-1:]])
 
+    assert discount is not None
     return Batch(robot, humans, mask, reward.astype(np.float32), shifted(robot), shifted(humans), shifted(mask),
                  discount.astype(np.float32))
 
@@ -102,6 +103,7 @@ def sgd_step(network: nn.Module, optimizer: torch.optim.Optimizer, batch: Batch,
     """One regression step of V(s) on reward + discount * V_target(s') (just reward without next states)."""
     target = torch.from_numpy(batch.reward)
     if batch.discount is not None and batch.discount.any():  # imitation samples never bootstrap
+        assert target_network is not None and batch.next_robot is not None
         with torch.no_grad():
             next_value = target_network(*(torch.from_numpy(x) for x in (batch.next_robot, batch.next_humans,
                                                                          batch.next_mask)))["value"]
@@ -154,7 +156,7 @@ class Run:
             self.network = make_network(config.policy, **config.network_options())
         self.target = copy.deepcopy(self.network)
         probe = joint_features(np.zeros((1, 9)), np.zeros((1, 1, 5)), np.ones((1, 1), bool),
-                               self.network.local_map)[1]
+                               getattr(self.network, "local_map", None))[1]
         scenario = self.components.scenario or make_scenario(self.train_sim.scenario, self.train_sim.robot)
         max_humans = scenario.max_humans
         self.memory = ReplayMemory(config.capacity, max(max_humans, 1), ROBOT_DIM, probe.shape[-1],

@@ -49,15 +49,17 @@ def animate(record: EpisodeRecord, path: str | Path, fps: float | None = None,
     draw_scene(ax, record)
     colors = human_colors(record)
     spaces = group_spaces(ax, record, 0)
-    humans = [ax.add_patch(Circle(record.human_position[0, i], record.human_radius[i], color=c, alpha=0.8))
-              for i, c in enumerate(colors)]
-    labels = [ax.text(*record.human_position[0, i], str(i), fontsize=7, ha="center", va="center", color="white")
-              for i in range(len(colors))]
-    robot = ax.add_patch(Circle(record.robot_position[0], record.robot_radius, color=ROBOT_COLOR))
+    humans = [Circle(record.human_position[0, i], record.human_radius[i], color=c, alpha=0.8) for i, c in enumerate(colors)]
+    for disc in humans:
+        ax.add_patch(disc)
+    labels = [ax.text(record.human_position[0, i, 0], record.human_position[0, i, 1], str(i), fontsize=7, ha="center",
+                      va="center", color="white") for i in range(len(colors))]
+    robot = Circle(record.robot_position[0], record.robot_radius, color=ROBOT_COLOR)
+    ax.add_patch(robot)
     clock = ax.text(0.02, 0.97, "", transform=ax.transAxes, va="top")
     inset = dots = chosen = None
     if action_scores is not None and actions is not None:
-        inset = ax.inset_axes([0.72, 0.72, 0.27, 0.27])
+        inset = ax.inset_axes((0.72, 0.72, 0.27, 0.27))
         inset.set_xticks([])
         inset.set_yticks([])
         inset.set_title("action values", fontsize=7)
@@ -82,7 +84,7 @@ def animate(record: EpisodeRecord, path: str | Path, fps: float | None = None,
         move_group_spaces(spaces, record, t)
         clock.set_text(f"t = {t * record.time_step:.2f} s")
         artists = [*spaces, *humans, *labels, robot, clock]
-        if dots is not None and last >= 0:
+        if dots is not None and chosen is not None and action_scores is not None and actions is not None and last >= 0:
             dots.set_array(action_scores[k])
             dots.set_clim(action_scores[k].min(), action_scores[k].max())
             best = actions[int(np.argmax(action_scores[k]))]
@@ -96,8 +98,8 @@ def animate(record: EpisodeRecord, path: str | Path, fps: float | None = None,
     tmp = path.with_name(path.stem + ".tmp" + path.suffix)
     if path.suffix == ".mp4":
         with matplotlib.rc_context({"animation.ffmpeg_path": ffmpeg}):
-            anim.save(tmp, writer=animation.FFMpegWriter(fps=fps))
+            anim.save(tmp, writer=animation.FFMpegWriter(fps=fps))  # type: ignore[arg-type]  # (any rate; the stub says int)
     else:
-        anim.save(tmp, writer=animation.PillowWriter(fps=fps))
+        anim.save(tmp, writer=animation.PillowWriter(fps=fps))  # type: ignore[arg-type]  # (any rate; the stub says int)
     tmp.replace(path)
     return path

@@ -19,7 +19,7 @@ def histograms(samples: dict[str, np.ndarray], xlabel: str, path: str | Path, bi
     if filled:
         edges = np.histogram_bin_edges(np.concatenate(list(filled.values())), bins=bins)
         for name, values in filled.items():
-            ax.hist(values, bins=edges, histtype="step", linewidth=1.6, label=f"{name} (n={len(values)})")
+            ax.hist(values, bins=list(edges), histtype="step", linewidth=1.6, label=f"{name} (n={len(values)})")
         ax.legend(fontsize=8)
     else:
         ax.text(0.5, 0.5, "no episodes", ha="center", va="center", transform=ax.transAxes)

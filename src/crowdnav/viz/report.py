@@ -45,9 +45,9 @@ def collect_runs(paths: list[str | Path]) -> list[ReportRun]:
     """Load every run; names are the directory names, made unique with their parents."""
     if not paths:
         raise ValueError("a report needs at least one run directory")
-    paths = [Path(p) for p in paths]
+    dirs = [Path(p) for p in paths]
     runs = []
-    for path, name in zip(paths, _unique_names(paths)):
+    for path, name in zip(dirs, _unique_names(dirs)):
         if not path.is_dir():
             raise ValueError(f"{path} is not a run directory")
         evaluation = load_evaluation(path) if (path / "summary.json").is_file() else None
@@ -83,14 +83,19 @@ def _estimate(summary: dict[str, Any], key: str) -> tuple[float, float, float]:
     return nan(value), nan(low), nan(high)
 
 
+def evaluated_runs(runs: list[ReportRun]) -> list[tuple[ReportRun, EvaluationRun]]:
+    """The runs that hold an evaluation, each with it."""
+    return [(r, r.evaluation) for r in runs if r.evaluation is not None]
+
+
 def metrics_table(runs: list[ReportRun]) -> tuple[list[str], list[list[str]]]:
     """Header and rows (one per evaluation run): every metric with its 95% interval."""
-    evaluated = [r for r in runs if r.evaluation is not None]
-    rates = sorted({k for r in evaluated for k in r.evaluation.summary if k.endswith("_rate") and k not in TABLE_METRICS})
+    evaluated = evaluated_runs(runs)
+    rates = sorted({k for _, e in evaluated for k in e.summary if k.endswith("_rate") and k not in TABLE_METRICS})
     keys = list(TABLE_METRICS) + rates
     header = ["run", "policy", "episodes"] + [TABLE_METRICS.get(k, k.removesuffix("_rate")) for k in keys]
-    rows = [[r.name, str(r.evaluation.meta.get("policy", "")), str(r.evaluation.summary.get("episodes", ""))]
-            + [_cell(r.evaluation.summary, k) for k in keys] for r in evaluated]
+    rows = [[r.name, str(e.meta.get("policy", "")), str(e.summary.get("episodes", ""))]
+            + [_cell(e.summary, k) for k in keys] for r, e in evaluated]
     return header, rows
 
 
@@ -106,7 +111,7 @@ def write_report(paths: list[str | Path], out: str | Path) -> tuple[Path, Path]:
     figures = out / "figures"
     for stale in [*figures.glob("*.png"), *(out / "viewers").glob("*.html")]:  # of an earlier report here
         stale.unlink()
-    evaluated = [r for r in runs if r.evaluation is not None]
+    evaluated = evaluated_runs(runs)
     sections: list[tuple[str, list[tuple[str, Any]]]] = []  # (title, [(kind, content)])
     sources = [("list", [f"{r.name}: {r.path}" + (f" ({r.evaluation.title()})" if r.evaluation else "")
                          for r in runs])]
@@ -115,12 +120,12 @@ def write_report(paths: list[str | Path], out: str | Path) -> tuple[Path, Path]:
         sections.append(("Metrics (95% confidence intervals)", [("table", metrics_table(runs)), ("text",
                          "Rates over all episodes (Wilson intervals); time to goal and path length over successes.")]))
         grouped_bar_chart(list(OUTCOME_RATES.values()),
-                          {r.name: [_estimate(r.evaluation.summary, k) for k in OUTCOME_RATES] for r in evaluated},
+                          {r.name: [_estimate(e.summary, k) for k in OUTCOME_RATES] for r, e in evaluated},
                           "rate", figures / "outcomes.png")
         sections.append(("Outcomes", [("image", "figures/outcomes.png")]))
-        histograms({r.name: _successes(r.evaluation, "time") for r in evaluated}, "time to goal (s, successes)",
+        histograms({r.name: _successes(e, "time") for r, e in evaluated}, "time to goal (s, successes)",
                    figures / "time_to_goal.png")
-        histograms({r.name: _successes(r.evaluation, "path_length") for r in evaluated},
+        histograms({r.name: _successes(e, "path_length") for r, e in evaluated},
                    "path length (m, successes)", figures / "path_length.png")
         sections.append(("Time to goal and path length", [("image", "figures/time_to_goal.png"),
                                                           ("image", "figures/path_length.png")]))
@@ -130,10 +135,10 @@ def write_report(paths: list[str | Path], out: str | Path) -> tuple[Path, Path]:
         sections.append(("Learning curves (validation during training)", [("image", "figures/learning_curves.png")]))
     if evaluated:
         links = []
-        for k, r in enumerate(evaluated):
+        for k, (r, e) in enumerate(evaluated):
             target = f"viewers/{k:02d}_{_slug(r.name)}.html"
-            write_viewer(r.evaluation, out / target)
-            links.append((f"{r.name}: replay its {len(r.evaluation.episodes)} episodes", target))
+            write_viewer(e, out / target)
+            links.append((f"{r.name}: replay its {len(e.episodes)} episodes", target))
         sections.append(("Episodes", [("links", links)]))
     stamp = datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     title = "crowdnav report: " + ", ".join(r.name for r in runs)

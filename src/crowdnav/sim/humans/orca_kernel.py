@@ -523,7 +523,7 @@ def solve(agents: ORCAAgents, obstacles: ObstacleArrays, settings: ORCASettings,
     for the others, with the walls of `obstacles`; on up to `threads` threads for large batches
     (`crowdnav.sim.env_threads`: the same velocities)."""
     out = np.zeros(agents.position.shape)
-    num_envs, num_agents = out.shape[0], out.shape[1]
+    num_envs, num_agents = agents.position.shape[0], agents.position.shape[1]
     walls, search = kernel_options(obstacles, num_agents, GRID_MIN_AGENTS, BOUNDED_MIN_AGENTS)
     if threads <= 1 or len(env_chunks(num_envs, num_agents, threads)) == 1:  # (slicing costs as much as a small step)
         orca_kernel(agents, settings, walls, out, *search)
@@ -538,12 +538,13 @@ def solve(agents: ORCAAgents, obstacles: ObstacleArrays, settings: ORCASettings,
     return out
 
 
-def kernel_options(walls: ObstacleArrays, n_agents: int, grid_min_agents: int, bounded_min_agents: int):
+def kernel_options(walls: ObstacleArrays, n_agents: int, grid_min_agents: int,
+                   bounded_min_agents: int) -> tuple[ObstacleArrays | None, tuple[bool | None, bool | None]]:
     """(`walls`, or None where no env has one, (use_grid, bounded_scan)) for `orca_kernel`, each
     flag True or None: None prunes the wall, grid or bounded-scan code from the compiled kernel
     (numba drops `x is None` branches on None arguments), so that a run without walls or large
     crowds compiles far less."""
-    any_wall = walls.point.shape[1] > 0 and bool(walls.count.any())  # (a scene without wall slots skips the .any())
+    any_wall = walls.point.shape[1] > 0 and bool(walls.vertex_count.any())  # (a scene without wall slots skips the .any())
     use_grid = n_agents >= grid_min_agents
     bounded_scan = not use_grid and n_agents >= bounded_min_agents
     return (walls if any_wall else None), (True if use_grid else None, True if bounded_scan else None)

@@ -9,7 +9,7 @@ from pydantic import Field, PositiveFloat
 
 from crowdnav.sim.env_threads import run_over_envs
 from crowdnav.sim.humans.base import HUMAN_MODELS
-from crowdnav.sim.humans.social_force_kernel import social_force_velocities
+from crowdnav.sim.humans.social_force_kernel import SocialForceAgents, SocialForceParams, social_force_velocities
 from crowdnav.sim.registry import ComponentConfig
 from crowdnav.sim.state import WorldState
 
@@ -45,14 +45,19 @@ def run_social_force(config: SocialForceConfig, position: np.ndarray, velocity: 
     `threads` threads for large batches (`crowdnav.sim.env_threads`: the same velocities)."""
     c = config
     out = np.zeros_like(position)
-    per_env = (position, velocity, goal, v_pref, group, compute, observable, walls, wall_active)
-    params = (float(time_step), c.relaxation_time, c.repulsion_strength, c.repulsion_range, c.step_time,
-              c.interaction_range, c.wall_strength, c.wall_range, float(np.cos(np.radians(c.fov_half_angle))),
-              c.out_of_view_factor, c.max_speed_factor, c.group_gaze, c.group_cohesion, c.group_repulsion,
-              c.group_repulsion_dist, float(np.radians(c.group_vision_half_angle)))
+    agents = SocialForceAgents(position, velocity, goal, v_pref, group, compute, observable, walls, wall_active)
+    params = SocialForceParams(
+        time_step=float(time_step), tau=c.relaxation_time, v0=c.repulsion_strength, sigma=c.repulsion_range,
+        step_time=c.step_time, interaction_range=c.interaction_range, u0=c.wall_strength, wall_range=c.wall_range,
+        cos_fov=float(np.cos(np.radians(c.fov_half_angle))), out_of_view=c.out_of_view_factor,
+        max_speed_factor=c.max_speed_factor, beta_gaze=c.group_gaze, beta_cohesion=c.group_cohesion,
+        beta_repulsion=c.group_repulsion, group_repulsion_dist=c.group_repulsion_dist,
+        group_vision=float(np.radians(c.group_vision_half_angle)))
+    params = SocialForceParams(*(float(v) for v in params))  # one compiled signature, whatever the config held
 
     def envs(first: int, end: int) -> None:
-        social_force_velocities(*(a[first:end] for a in per_env), *params, out[first:end])
+        chunk = SocialForceAgents(*(a[first:end] for a in agents))
+        social_force_velocities(chunk, params, out[first:end])
 
     run_over_envs(envs, out.shape[0], out.shape[1], threads)
     return out

@@ -10,30 +10,60 @@ Group members turn toward their group (gaze), stay near its centre (cohesion) an
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
 from crowdnav.sim.jit import kernel
 
 
-@kernel
-def social_force_velocities(position, velocity, goal, v_pref, group, compute, observable,
-                            walls, wall_active, time_step, tau, v0, sigma, step_time, interaction_range,
-                            u0, wall_range,
-                            cos_fov, out_of_view, max_speed_factor, beta_gaze, beta_cohesion,
-                            beta_repulsion, group_repulsion_dist, group_vision, out):
-    """New velocities after one explicit Euler step of the social force model.
+class SocialForceAgents(NamedTuple):
+    """The walkers of E envs. position, velocity, goal: (E, A, 2) metres, m/s; v_pref (E, A) m/s;
+    group (E, A) id, -1 for a lone walker; compute, observable (E, A) bool (whose velocity is
+    computed, who is seen); walls (E, W, 4) segments and wall_active (E, W)."""
 
-    Args:
-        position, velocity, goal: (E, A, 2) metres, m/s. v_pref: (E, A) m/s.
-        group: (E, A) group id, -1 for a lone walker. compute, observable: (E, A) bool.
-        walls: (E, W, 4) segments; wall_active: (E, W).
-        time_step, tau, step_time: seconds. v0, u0: m²/s². sigma, wall_range: metres.
-        interaction_range: metres beyond which human-human repulsion is skipped.
-        cos_fov: cosine of the half field of view; out_of_view: weight behind that.
-        group_vision: half vision angle in radians for the gaze force.
-        out: (E, A, 2) written in place for computed agents.
-    """
+    position: np.ndarray
+    velocity: np.ndarray
+    goal: np.ndarray
+    v_pref: np.ndarray
+    group: np.ndarray
+    compute: np.ndarray
+    observable: np.ndarray
+    walls: np.ndarray
+    wall_active: np.ndarray
+
+
+class SocialForceParams(NamedTuple):
+    """The model's constants. time_step, tau (relaxation), step_time: seconds; v0, u0: m²/s²; sigma,
+    wall_range: metres; interaction_range: metres beyond which human-human repulsion is skipped;
+    cos_fov: cosine of the half field of view, out_of_view: the weight behind it; group_vision:
+    half vision angle (radians) of the gaze force; group_repulsion_dist: metres."""
+
+    time_step: float
+    tau: float
+    v0: float
+    sigma: float
+    step_time: float
+    interaction_range: float
+    u0: float
+    wall_range: float
+    cos_fov: float
+    out_of_view: float
+    max_speed_factor: float
+    beta_gaze: float
+    beta_cohesion: float
+    beta_repulsion: float
+    group_repulsion_dist: float
+    group_vision: float
+
+
+@kernel
+def social_force_velocities(agents, params, out):
+    """New velocities after one explicit Euler step of the social force model, written into out
+    (E, A, 2) for the computed agents of `agents` (SocialForceAgents), with `params` (SocialForceParams)."""
+    position, velocity, goal, v_pref, group, compute, observable, walls, wall_active = agents
+    (time_step, tau, v0, sigma, step_time, interaction_range, u0, wall_range, cos_fov, out_of_view,
+     max_speed_factor, beta_gaze, beta_cohesion, beta_repulsion, group_repulsion_dist, group_vision) = params
     n_envs, n_agents = position.shape[0], position.shape[1]
     range_sq = interaction_range * interaction_range
     for e in range(n_envs):

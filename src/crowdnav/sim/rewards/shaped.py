@@ -10,7 +10,7 @@ i's discs along the step (as the collision check measures it), d_goal the distan
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Literal, cast
 
 import numpy as np
 from pydantic import Field
@@ -57,6 +57,11 @@ def common_terms(config: ShapedRewardConfig, ctx: StepContext, outcome: np.ndarr
     }
 
 
+def total(terms: dict[str, np.ndarray]) -> np.ndarray:
+    """The reward: its terms added in order (Python's sum, as the shipped results were computed)."""
+    return cast(np.ndarray, sum(terms.values()))
+
+
 class ProgressReward:
     """GroupNav's eq. 4: progress, goal, collision, group and discomfort terms."""
 
@@ -68,7 +73,7 @@ class ProgressReward:
         close = ctx.human_active & (gap >= c.d_coll) & (gap <= c.d_disc)
         terms = common_terms(c, ctx, outcome)
         terms["discomfort"] = -c.c_disc * np.where(close, c.d_disc - gap, 0.0).sum(axis=1)
-        return sum(terms.values()), terms
+        return total(terms), terms
 
 
 class SmoothAvoidReward:
@@ -81,7 +86,7 @@ class SmoothAvoidReward:
         c = self.config
         terms = common_terms(c, ctx, outcome)
         terms["avoid"] = -c.c_avoid * np.where(ctx.human_active, c.d_disc - ctx.human_gap, 0.0).sum(axis=1)
-        return sum(terms.values()), terms
+        return total(terms), terms
 
 
 REWARDS.register(ProgressRewardConfig)(ProgressReward)

@@ -90,7 +90,8 @@ class CrowdSizes:
             starts = rung.sample_batch([rngs[i] for i in rows])
             position[rows, :m], goal[rows, :m] = starts.human_position, starts.human_goal
             radius[rows, :m], v_pref[rows, :m] = starts.human_radius, starts.human_v_pref
-            group[rows, :m] = starts.human_group
+            if starts.human_group is not None:
+                group[rows, :m] = starts.human_group
             count[rows] = m
             robot_position[rows], robot_goal[rows] = starts.robot_position, starts.robot_goal
         return EpisodeStarts(position, goal, radius, v_pref, robot_position=robot_position, robot_goal=robot_goal,

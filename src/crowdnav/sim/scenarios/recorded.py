@@ -22,7 +22,7 @@ frame they learned in; distances, and so every metric, are unchanged).
 from __future__ import annotations
 
 from functools import lru_cache
-from typing import Literal
+from typing import Literal, get_args
 
 import numpy as np
 from pydantic import Field, PositiveFloat
@@ -39,7 +39,7 @@ AREA_MARGIN = 0.5  # metres kept from the edges of the walked area
 START_CLEARANCE = 1.0  # metres from the robot's start to anyone present then
 CENTRE_JITTER = 1.0  # metres the path's middle moves from the window's median position
 MIN_V_PREF, MAX_V_PREF = 0.3, 2.0  # m/s, reactive humans' speeds (people standing still get the lowest)
-assert set(SceneName.__args__) == set(SCENES)
+assert set(get_args(SceneName)) == set(SCENES)
 
 
 class RecordedConfig(ComponentConfig):

@@ -43,6 +43,8 @@ class SquareCrossingConfig(CrowdConfig):
 class SquareCrossing(CircleCrossing):
     """Robot from (0, -R) to (0, R) (R = circle_radius); humans cross a square of side `square_width`."""
 
+    config: SquareCrossingConfig  # type: ignore[assignment]  # (its own section, beside circle crossing's)
+
     def sample_batch(self, rngs: list[np.random.Generator]) -> EpisodeStarts:
         """`sample_episode(self, rng)` for each generator, in one kernel call (the same episodes)."""
         c, n, k = self.config, self.config.num_humans, len(rngs)
