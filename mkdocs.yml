@@ -38,6 +38,7 @@ nav:
       - Train PPO with a curriculum: howto/ppo-curriculum.md
       - Run a sweep on a Ray cluster: howto/ray-sweep.md
       - Evaluate among real pedestrians: howto/real-pedestrians.md
+      - Plan with a learned predictor: howto/learned-lookahead.md
       - Read a report: howto/report.md
   - Reference:
       - Command line: reference/cli.md

@@ -90,6 +90,12 @@ def rollout_steps(preset: str, split: str, episodes: int, progress: bool = True)
         for record in records:
             obs = record_observations(record)
             obs["next_velocity"] = obs.pop(PRIVILEGED_KEY)
+            if record.human_present is not None:  # people who enter and leave: only those there before and after
+                t = record.steps
+                there = record.human_present[:t] & record.human_present[1:t + 1]
+                obs["human_mask"] = there.astype(np.int8)
+                obs["humans"] = np.where(there[..., None], obs["humans"], 0.0)
+                obs["next_velocity"] = np.where(there[..., None], obs["next_velocity"], 0.0)
             obs["robot_visible"] = np.full(record.steps, setting.robot.visible)
             parts.append(obs)
     return concatenate_padded(parts)
