@@ -170,3 +170,25 @@ def test_markup_in_a_runs_files_stays_text(runs, browser, tmp_path):
     assert browser.execute_script("return window.__pwned") is None
     texts = [cell.text for cell in browser.find_elements("css selector", "#episode-list td")]
     assert attack in texts and not browser.find_elements("css selector", "#episode-list img, #episode-metrics img")
+
+
+def test_a_recorded_scene_shows_only_the_people_present_in_each_frame(browser, tmp_path):
+    from selenium.webdriver.common.keys import Keys
+
+    run = tmp_path / "zara1"
+    assert main(["evaluate", "--policy", "orca", "--preset", "zara1", "--episodes", "2", "--out", str(run), "--quiet"]) == 0
+    assert main(["view", str(run)]) == 0
+    page = open_page(browser, run / "viewer.html")
+    seed = episodes_csv(run)[0]["seed"]
+    record = load_record(run / "episodes" / f"episode_{seed}.npz")
+    counts = record.present().sum(axis=1)
+    assert counts.min() < counts.max()  # people enter or leave during the window
+    scrub = page.find_element("id", "scrub")
+    seen = []
+    for frame in range(record.steps + 1):
+        shown = page.find_element("id", "people-present")
+        assert page.find_element("id", "status").get_attribute("data-frame") == str(frame)
+        seen.append(int(shown.get_attribute("data-count")))
+        scrub.send_keys(Keys.ARROW_RIGHT)
+    assert seen == counts.tolist()
+    assert console_errors(page) == []
