@@ -24,6 +24,17 @@ def test_a_step_before_any_reset_is_refused():
         CrowdNavEnv().step(0)
 
 
+def test_a_batch_too_large_for_the_machines_memory_is_refused_before_it_is_allocated(capsys, monkeypatch):
+    import crowdnav.sim.simulator as simulator
+
+    with pytest.raises(ValueError, match=r"need about .* GB for their state; this machine has .* GB free"):
+        CrowdNavVectorEnv(10**10)  # about 10 TB: refused at once, on any machine
+    monkeypatch.setattr(simulator, "available_memory", lambda: 10**5)
+    assert main(["evaluate", "--policy", "orca", "--batch-size", "500", "--episodes", "500", "-q"]) == 2
+    assert "use fewer envs" in capsys.readouterr().err
+    CrowdNavVectorEnv(2)  # a small batch still fits in 100 kB
+
+
 def test_a_fractional_discrete_action_is_refused_and_a_whole_float_taken():
     env = CrowdNavEnv()
     env.reset(seed=0)

@@ -14,6 +14,7 @@ Because the humans decide before the robot acts, their next velocities are known
 
 from __future__ import annotations
 
+import os
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import NamedTuple
@@ -78,6 +79,27 @@ def make_human_model(config: SimConfig) -> HumanModel:
     return HUMAN_MODELS.build(config.human_model)
 
 
+STATE_COPIES = 3  # the state, the humans' planned step and a step's temporaries, roughly
+
+
+def available_memory() -> int | None:
+    """Bytes of memory free for this process now (None where the system does not say)."""
+    try:
+        return os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (ValueError, OSError, AttributeError):
+        return None
+
+
+def check_memory(num_envs: int, max_humans: int, max_walls: int, track_points: int) -> None:
+    """Refuse a batch whose world state cannot fit in this machine's free memory, before any of
+    it is allocated (numpy would fail late, or the system would swap for minutes)."""
+    per_env = sum(getattr(a, "nbytes", 0) for a in vars(empty_state(1, max_humans, max_walls, track_points)).values())
+    needed, free = STATE_COPIES * per_env * num_envs, available_memory()
+    if free is not None and needed > free:
+        raise ValueError(f"{num_envs} envs of {max_humans} humans need about {needed / 1e9:.1f} GB for their state; "
+                         f"this machine has {free / 1e9:.1f} GB free: use fewer envs")
+
+
 class CrowdSimulator:
     """Holds the WorldState of E envs and advances them in lockstep.
 
@@ -113,8 +135,9 @@ class CrowdSimulator:
             raise ValueError(f"max_humans={max_humans} is below the scenario's {self.scenario.max_humans} humans")
         track_duration = getattr(self.scenario, "track_duration", 0.0)  # (Scenario's optional attribute)
         track_points = int(np.floor(track_duration / self.time_step + 1e-9)) + 1 if track_duration else 0
-        self.state: WorldState = empty_state(num_envs, max_humans or self.scenario.max_humans, self.scenario.max_walls,
-                                             track_points)
+        humans = max_humans or self.scenario.max_humans
+        check_memory(num_envs, humans, self.scenario.max_walls, track_points)
+        self.state: WorldState = empty_state(num_envs, humans, self.scenario.max_walls, track_points)
         self.rngs = [np.random.default_rng(0) for _ in range(num_envs)]
         self._planned = np.zeros_like(self.state.human_velocity)  # humans' velocities for the next step
         self._stale = np.ones(num_envs, dtype=bool)  # envs whose _planned is out of date
