@@ -11,6 +11,7 @@ from pydantic import Field, PositiveFloat
 
 from crowdnav.sim.registry import ComponentConfig, Registry
 from crowdnav.sim.robot import RobotConfig
+from crowdnav.sim.scenarios.scene_kernel import CrowdDraw
 from crowdnav.sim.state import EpisodeStart
 
 
@@ -227,6 +228,14 @@ class Placement:
 def _distance(points: np.ndarray, point: np.ndarray) -> np.ndarray:
     d = points - point
     return np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1])
+
+
+def crowd_draw(config: CrowdConfig, robot: RobotConfig, circle_radius: float) -> CrowdDraw:
+    """The scenario kernels' parameters of a crowd (see `crowdnav.sim.scenarios.scene_kernel`)."""
+    return CrowdDraw(n=config.num_humans, circle_radius=float(circle_radius), randomize=config.randomize_attributes,
+                     human_radius=float(config.human_radius), human_v_pref=float(config.human_v_pref),
+                     clearance=float(config.spawn_clearance), robot_radius=float(robot.radius),
+                     max_attempts=MAX_ATTEMPTS, restart_budget=RESTART_BUDGET)
 
 
 def human_attributes(rng: np.random.Generator, config: CrowdConfig) -> tuple[float, float]:

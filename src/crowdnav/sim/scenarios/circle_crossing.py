@@ -10,17 +10,17 @@ from pydantic import PositiveFloat
 from crowdnav.sim.pcg64 import read_state, write_state
 from crowdnav.sim.robot import RobotConfig
 from crowdnav.sim.scenarios.base import (
-    MAX_ATTEMPTS,
-    RESTART_BUDGET,
     SCENARIOS,
     CrowdConfig,
     Placement,
+    crowd_draw,
     crowded_error,
     episode,
     human_attributes,
     rejection_sample_blocks,
 )
 from crowdnav.sim.scenarios.circle_crossing_kernel import sample_circle_crossings
+from crowdnav.sim.scenarios.scene_kernel import Scenes, empty_scenes
 from crowdnav.sim.state import EpisodeStart, EpisodeStarts
 
 
@@ -77,25 +77,21 @@ class CircleCrossing:
 
     def sample_batch(self, rngs: list[np.random.Generator]) -> EpisodeStarts:
         """`sample_episode(self, rng)` for each generator, in one kernel call (the same episodes)."""
-        c, n = self.config, self.config.num_humans
         words = np.stack([read_state(rng) for rng in rngs])
-        position, radius, v_pref = np.zeros((len(rngs), n, 2)), np.zeros((len(rngs), n)), np.zeros((len(rngs), n))
-        ok = np.empty(len(words), dtype=bool)
-        sample_circle_crossings(words, n, c.circle_radius, c.randomize_attributes, c.human_radius, c.human_v_pref,
-                                c.spawn_clearance, self.robot.radius, MAX_ATTEMPTS, RESTART_BUDGET, position, radius,
-                                v_pref, ok)
-        return self._batch_starts(rngs, words, ok, "a circle crosser", position, -position, radius, v_pref)
+        scenes = empty_scenes(len(rngs), self.config.num_humans)
+        sample_circle_crossings(words, crowd_draw(self.config, self.robot, self.config.circle_radius), scenes)
+        return self._batch_starts(rngs, words, scenes, "a circle crosser")
 
-    def _batch_starts(self, rngs: list[np.random.Generator], words: np.ndarray, ok: np.ndarray, what: str,
-                      position: np.ndarray, goal: np.ndarray, radius: np.ndarray, v_pref: np.ndarray) -> EpisodeStarts:
+    def _batch_starts(self, rngs: list[np.random.Generator], words: np.ndarray, scenes: Scenes,
+                      what: str) -> EpisodeStarts:
         """A batch kernel's scenes as EpisodeStarts, each generator put at its advanced state `words`
-        (K, 4); raises, leaving the generators as they were, where a crowd did not fit (`ok`)."""
-        if not ok.all():
+        (K, 4); raises, leaving the generators as they were, where a crowd did not fit."""
+        if not scenes.ok.all():
             raise crowded_error(what, redrawn=True)
         for rng, w in zip(rngs, words):
             write_state(rng, w)
         r = self.config.circle_radius
-        return EpisodeStarts(position, goal, radius, v_pref, robot_position=np.array([0.0, -r]),
+        return EpisodeStarts(scenes.position, scenes.goal, scenes.radius, scenes.v_pref, robot_position=np.array([0.0, -r]),
                              robot_goal=np.array([0.0, r]), robot_radius=self.robot.radius,
                              robot_v_pref=self.robot.v_pref, robot_heading=np.pi / 2)
 

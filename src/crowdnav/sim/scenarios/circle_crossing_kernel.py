@@ -12,31 +12,22 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from crowdnav.sim.jit import kernel
-from crowdnav.sim.pcg64 import next_double, uniform
-
-
-@njit(cache=True, inline="always")
-def draw_attributes(words, randomize, human_radius, human_v_pref):
-    """`human_attributes`: (v_pref, radius), CrowdNav's random draws (v_pref first) when enabled."""
-    if randomize:
-        v_pref = uniform(words, 0.5, 1.5)
-        return v_pref, uniform(words, 0.3, 0.5)
-    return human_v_pref, human_radius
+from crowdnav.sim.pcg64 import next_double
+from crowdnav.sim.scenarios.scene_kernel import draw_attributes
 
 
 @kernel
-def _try_scene(words, n, circle_radius, randomize, human_radius, human_v_pref, clearance, robot_radius,
-               max_attempts, restarted, budget, px, py, pr, v_prefs):
+def _try_scene(words, draw, restarted, budget, px, py, pr, v_prefs):
     """One draw of a scene into px, py, pr (robot first) and v_prefs; returns (placed, budget)."""
-    px[0], py[0], pr[0] = 0.0, -circle_radius, robot_radius
+    circle_radius, clearance = draw.circle_radius, draw.clearance
+    px[0], py[0], pr[0] = 0.0, -circle_radius, draw.robot_radius
     count = 1
-    for i in range(n):
-        v_pref, radius = draw_attributes(words, randomize, human_radius, human_v_pref)
+    for i in range(draw.n):
+        v_pref, radius = draw_attributes(words, draw)
         placed = False
-        for _ in range(max_attempts):
+        for _ in range(draw.max_attempts):
             if restarted:
                 if budget <= 0:
                     return False, budget
@@ -66,27 +57,24 @@ def _try_scene(words, n, circle_radius, randomize, human_radius, human_v_pref, c
 
 
 @kernel
-def sample_circle_crossings(words, n, circle_radius, randomize, human_radius, human_v_pref, clearance,
-                            robot_radius, max_attempts, restart_budget, position, radius, v_pref, ok):
-    """Scenes for each generator state words[k] (K, 4), advanced in place: human starts
-    position (K, n, 2) (goals are their negatives), radius and v_pref (K, n); ok (K,) bool is
-    set false where the crowd did not fit."""
-    k_envs = words.shape[0]
+def sample_circle_crossings(words, draw, scenes):
+    """Scenes for each generator state words[k] (K, 4), advanced in place, drawn as `draw`
+    (CrowdDraw) says, into `scenes` (Scenes; goals are the starts' antipodes)."""
+    n = draw.n
     px, py, pr = np.empty(n + 1), np.empty(n + 1), np.empty(n + 1)
     v_prefs = np.empty(n)
-    for k in range(k_envs):
-        ok[k], restarted, budget = False, False, restart_budget
+    for k in range(words.shape[0]):
+        scenes.ok[k], restarted, budget = False, False, draw.restart_budget
         while True:
-            placed, budget = _try_scene(words[k], n, circle_radius, randomize, human_radius, human_v_pref,
-                                        clearance, robot_radius, max_attempts, restarted, budget, px, py, pr,
-                                        v_prefs)
+            placed, budget = _try_scene(words[k], draw, restarted, budget, px, py, pr, v_prefs)
             if placed:
-                ok[k] = True
+                scenes.ok[k] = True
                 break
             if restarted and budget <= 0:
                 break
             restarted = True
-        if ok[k]:
+        if scenes.ok[k]:
             for i in range(n):
-                position[k, i, 0], position[k, i, 1] = px[i + 1], py[i + 1]
-                radius[k, i], v_pref[k, i] = pr[i + 1], v_prefs[i]
+                scenes.position[k, i, 0], scenes.position[k, i, 1] = px[i + 1], py[i + 1]
+                scenes.goal[k, i, 0], scenes.goal[k, i, 1] = -px[i + 1], -py[i + 1]
+                scenes.radius[k, i], scenes.v_pref[k, i] = pr[i + 1], v_prefs[i]

@@ -10,11 +10,11 @@ from pydantic import Field, PositiveFloat
 from crowdnav.sim.pcg64 import read_state, write_state
 from crowdnav.sim.robot import RobotConfig
 from crowdnav.sim.scenarios.base import (
-    MAX_ATTEMPTS,
     SCENARIOS,
     SINGLE_TRIES,
     CrowdConfig,
     Placement,
+    crowd_draw,
     episode,
     human_attributes,
     rejection_sample,
@@ -22,6 +22,7 @@ from crowdnav.sim.scenarios.base import (
 )
 from crowdnav.sim.scenarios.circle_crossing import place_circle_crosser
 from crowdnav.sim.scenarios.group_crossing_kernel import sample_group_crossings
+from crowdnav.sim.scenarios.scene_kernel import empty_scenes
 from crowdnav.sim.state import EpisodeStart, EpisodeStarts
 
 MEMBER_GAP = 0.3  # metres between neighbouring members' surfaces when walking abreast
@@ -93,15 +94,13 @@ class GroupCrossing:
         starts = [rng.bit_generator.state for rng in rngs]
         sizes = np.array([group_sizes(rng, c.num_groups, n) for rng in rngs], dtype=np.int64).reshape(k, c.num_groups)
         words = np.stack([read_state(rng) for rng in rngs])
-        position, goal = np.zeros((k, n, 2)), np.zeros((k, n, 2))
-        radius, v_pref, group = np.zeros((k, n)), np.zeros((k, n)), np.full((k, n), -1, dtype=np.int64)
-        ok, advanced = np.empty(k, dtype=bool), np.empty(k, dtype=bool)
-        sample_group_crossings(words, sizes, n, c.circle_radius, c.randomize_attributes, c.human_radius,
-                               c.human_v_pref, c.spawn_clearance, self.robot.radius, MEMBER_GAP, MAX_ATTEMPTS,
-                               SINGLE_TRIES, position, goal, radius, v_pref, group, ok, advanced)
+        scenes = empty_scenes(k, n)
+        sample_group_crossings(words, sizes, crowd_draw(c, self.robot, c.circle_radius), MEMBER_GAP, SINGLE_TRIES,
+                               scenes)
+        position, goal, radius, v_pref, group = scenes.position, scenes.goal, scenes.radius, scenes.v_pref, scenes.group
         for env, (rng, start) in enumerate(zip(rngs, starts)):
-            if ok[env]:
-                write_state(rng, words[env], empty_buffer=bool(advanced[env]))
+            if scenes.ok[env]:
+                write_state(rng, words[env], empty_buffer=bool(scenes.advanced[env]))
                 continue
             rng.bit_generator.state = start
             episode_start = sample_episode(self, rng)

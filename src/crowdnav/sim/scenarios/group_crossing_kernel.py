@@ -18,7 +18,7 @@ import numpy as np
 
 from crowdnav.sim.jit import kernel
 from crowdnav.sim.pcg64 import next_double
-from crowdnav.sim.scenarios.circle_crossing_kernel import draw_attributes
+from crowdnav.sim.scenarios.scene_kernel import draw_attributes
 
 
 @kernel
@@ -34,15 +34,16 @@ def _is_free(x, y, radius, count, px, py, gx, gy, pr, clearance):
 
 
 @kernel
-def _try_group_scene(words, sizes, n, circle_radius, randomize, human_radius, human_v_pref, clearance,
-                     robot_radius, member_gap, max_attempts, single_tries, px, py, gx, gy, pr, v_prefs, groups):
+def _try_group_scene(words, sizes, draw, member_gap, single_tries, px, py, gx, gy, pr, v_prefs, groups):
     """One draw of a scene into px, py, gx, gy, pr (robot first), v_prefs and groups; returns
     (whether everyone was placed, whether a lone walker took more than single_tries tries)."""
+    n, circle_radius, clearance, max_attempts = draw.n, draw.circle_radius, draw.clearance, draw.max_attempts
+    robot_radius = draw.robot_radius
     px[0], py[0], gx[0], gy[0], pr[0] = 0.0, -circle_radius, 0.0, circle_radius, robot_radius
     count = np.int64(1)  # (a literal 1 would compile _is_free once more, for Literal[int](1))
     for gid in range(sizes.shape[0]):
         size = sizes[gid]
-        v_pref, radius = draw_attributes(words, randomize, human_radius, human_v_pref)
+        v_pref, radius = draw_attributes(words, draw)
         spacing = 2 * radius + member_gap
         placed = False
         for _ in range(max_attempts):
@@ -69,7 +70,7 @@ def _try_group_scene(words, sizes, n, circle_radius, randomize, human_radius, hu
             return False, False
     advanced = False
     while count <= n:  # the lone walkers
-        v_pref, radius = draw_attributes(words, randomize, human_radius, human_v_pref)
+        v_pref, radius = draw_attributes(words, draw)
         placed = False
         for attempt in range(max_attempts):
             angle = next_double(words) * 2 * np.pi
@@ -88,21 +89,19 @@ def _try_group_scene(words, sizes, n, circle_radius, randomize, human_radius, hu
 
 
 @kernel
-def sample_group_crossings(words, sizes, n, circle_radius, randomize, human_radius, human_v_pref, clearance,
-                           robot_radius, member_gap, max_attempts, single_tries, position, goal, radius, v_pref,
-                           group, ok, advanced):
+def sample_group_crossings(words, sizes, draw, member_gap, single_tries, scenes):
     """Scenes for each generator state words[k] (K, 4), advanced in place, and its group sizes
-    sizes[k] (K, G): human starts and goals (K, n, 2), radius and v_pref (K, n), group ids (K, n);
-    ok (K,) is set false where the first draw did not place everyone (those rows are undefined),
-    advanced (K,) true where a lone walker took more than single_tries tries."""
+    sizes[k] (K, G), drawn as `draw` (CrowdDraw) says, into `scenes` (Scenes): ok is false where
+    the first draw did not place everyone (those rows are undefined), advanced true where a lone
+    walker took more than single_tries tries."""
+    n = draw.n
     px, py, gx, gy, pr = np.empty(n + 1), np.empty(n + 1), np.empty(n + 1), np.empty(n + 1), np.empty(n + 1)
     v_prefs, groups = np.empty(n), np.empty(n, dtype=np.int64)
     for k in range(words.shape[0]):
-        ok[k], advanced[k] = _try_group_scene(words[k], sizes[k], n, circle_radius, randomize, human_radius,
-                                              human_v_pref, clearance, robot_radius, member_gap, max_attempts,
-                                              single_tries, px, py, gx, gy, pr, v_prefs, groups)
-        if ok[k]:
+        scenes.ok[k], scenes.advanced[k] = _try_group_scene(words[k], sizes[k], draw, member_gap, single_tries, px, py,
+                                                            gx, gy, pr, v_prefs, groups)
+        if scenes.ok[k]:
             for i in range(n):
-                position[k, i, 0], position[k, i, 1] = px[i + 1], py[i + 1]
-                goal[k, i, 0], goal[k, i, 1] = gx[i + 1], gy[i + 1]
-                radius[k, i], v_pref[k, i], group[k, i] = pr[i + 1], v_prefs[i], groups[i]
+                scenes.position[k, i, 0], scenes.position[k, i, 1] = px[i + 1], py[i + 1]
+                scenes.goal[k, i, 0], scenes.goal[k, i, 1] = gx[i + 1], gy[i + 1]
+                scenes.radius[k, i], scenes.v_pref[k, i], scenes.group[k, i] = pr[i + 1], v_prefs[i], groups[i]

@@ -9,14 +9,14 @@ from pydantic import PositiveFloat
 
 from crowdnav.sim.pcg64 import read_state
 from crowdnav.sim.scenarios.base import (
-    MAX_ATTEMPTS,
-    RESTART_BUDGET,
     SCENARIOS,
     CrowdConfig,
     Placement,
+    crowd_draw,
     rejection_sample,
 )
 from crowdnav.sim.scenarios.circle_crossing import CircleCrossing
+from crowdnav.sim.scenarios.scene_kernel import empty_scenes
 from crowdnav.sim.scenarios.square_crossing_kernel import sample_square_crossings
 from crowdnav.sim.state import EpisodeStarts
 
@@ -47,14 +47,11 @@ class SquareCrossing(CircleCrossing):
 
     def sample_batch(self, rngs: list[np.random.Generator]) -> EpisodeStarts:
         """`sample_episode(self, rng)` for each generator, in one kernel call (the same episodes)."""
-        c, n, k = self.config, self.config.num_humans, len(rngs)
+        c = self.config
         words = np.stack([read_state(rng) for rng in rngs])
-        position, goal, radius, v_pref = np.zeros((k, n, 2)), np.zeros((k, n, 2)), np.zeros((k, n)), np.zeros((k, n))
-        ok = np.empty(k, dtype=bool)
-        sample_square_crossings(words, n, c.circle_radius, c.square_width, c.randomize_attributes, c.human_radius,
-                                c.human_v_pref, c.spawn_clearance, self.robot.radius, MAX_ATTEMPTS, RESTART_BUDGET,
-                                position, goal, radius, v_pref, ok)
-        return self._batch_starts(rngs, words, ok, "a square crosser", position, goal, radius, v_pref)
+        scenes = empty_scenes(len(rngs), c.num_humans)
+        sample_square_crossings(words, crowd_draw(c, self.robot, c.circle_radius), float(c.square_width), scenes)
+        return self._batch_starts(rngs, words, scenes, "a square crosser")
 
     def place_human(self, rng: np.random.Generator, placement: Placement, radius: float, v_pref: float) -> None:
         place_square_crosser(rng, placement, radius, self.config.square_width)

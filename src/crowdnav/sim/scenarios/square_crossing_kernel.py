@@ -16,7 +16,7 @@ import numpy as np
 
 from crowdnav.sim.jit import kernel
 from crowdnav.sim.pcg64 import next_double
-from crowdnav.sim.scenarios.circle_crossing_kernel import draw_attributes
+from crowdnav.sim.scenarios.scene_kernel import draw_attributes
 
 
 @kernel
@@ -49,12 +49,12 @@ def _try_point(words, side, width, radius, clearance, count, px, py, gx, gy, pr,
 
 
 @kernel
-def _try_scene(words, n, circle_radius, width, randomize, human_radius, human_v_pref, clearance, robot_radius,
-               max_attempts, restarted, budget, px, py, gx, gy, pr, v_prefs):
+def _try_scene(words, draw, width, restarted, budget, px, py, gx, gy, pr, v_prefs):
     """One draw of a scene into px, py, gx, gy, pr (robot first) and v_prefs; returns (placed, budget)."""
-    px[0], py[0], gx[0], gy[0], pr[0] = 0.0, -circle_radius, 0.0, circle_radius, robot_radius
-    for i in range(n):
-        v_pref, radius = draw_attributes(words, randomize, human_radius, human_v_pref)
+    px[0], py[0], gx[0], gy[0], pr[0] = 0.0, -draw.circle_radius, 0.0, draw.circle_radius, draw.robot_radius
+    clearance, max_attempts = draw.clearance, draw.max_attempts
+    for i in range(draw.n):
+        v_pref, radius = draw_attributes(words, draw)
         side = -1.0 if next_double(words) > 0.5 else 1.0
         found, x, y, budget = _try_point(words, side, width, radius, clearance, i + 1, px, py, gx, gy, pr, True,
                                          max_attempts, restarted, budget)
@@ -70,25 +70,22 @@ def _try_scene(words, n, circle_radius, width, randomize, human_radius, human_v_
 
 
 @kernel
-def sample_square_crossings(words, n, circle_radius, width, randomize, human_radius, human_v_pref, clearance,
-                            robot_radius, max_attempts, restart_budget, position, goal, radius, v_pref, ok):
-    """Scenes for each generator state words[k] (K, 4), advanced in place: human starts
-    position and goals goal (K, n, 2), radius and v_pref (K, n); ok (K,) bool is set false where
-    the crowd did not fit."""
+def sample_square_crossings(words, draw, width, scenes):
+    """Scenes for each generator state words[k] (K, 4), advanced in place, drawn as `draw`
+    (CrowdDraw) says in a square of side `width` metres, into `scenes` (Scenes)."""
+    n = draw.n
     px, py, gx, gy, pr = np.empty(n + 1), np.empty(n + 1), np.empty(n + 1), np.empty(n + 1), np.empty(n + 1)
     v_prefs = np.empty(n)
     for k in range(words.shape[0]):
-        ok[k], restarted, budget = False, False, restart_budget
+        scenes.ok[k], restarted, budget = False, False, draw.restart_budget
         while True:
-            placed, budget = _try_scene(words[k], n, circle_radius, width, randomize, human_radius, human_v_pref,
-                                        clearance, robot_radius, max_attempts, restarted, budget, px, py, gx, gy,
-                                        pr, v_prefs)
+            placed, budget = _try_scene(words[k], draw, width, restarted, budget, px, py, gx, gy, pr, v_prefs)
             if placed or (restarted and budget <= 0):
-                ok[k] = placed
+                scenes.ok[k] = placed
                 break
             restarted = True
-        if ok[k]:
+        if scenes.ok[k]:
             for i in range(n):
-                position[k, i, 0], position[k, i, 1] = px[i + 1], py[i + 1]
-                goal[k, i, 0], goal[k, i, 1] = gx[i + 1], gy[i + 1]
-                radius[k, i], v_pref[k, i] = pr[i + 1], v_prefs[i]
+                scenes.position[k, i, 0], scenes.position[k, i, 1] = px[i + 1], py[i + 1]
+                scenes.goal[k, i, 0], scenes.goal[k, i, 1] = gx[i + 1], gy[i + 1]
+                scenes.radius[k, i], scenes.v_pref[k, i] = pr[i + 1], v_prefs[i]
