@@ -69,7 +69,9 @@ class PPORobot:
             extractor = cast(AttentionExtractor, self.policy.pi_features_extractor)
             features, attention = extractor.features_and_attention(inputs)
             latent = self.policy.mlp_extractor.forward_actor(features)
-            action = self.policy._get_action_dist_from_latent(latent).mode().cpu().numpy()
+            # The distribution's mode: the largest logit of the lattice, or a Gaussian's mean.
+            out = self.policy.action_net(latent)
+            action = (out.argmax(dim=-1) if self.actions is not None else out).cpu().numpy()
             decision = None
             if report:
                 value = self.policy.predict_values(inputs).squeeze(-1).cpu().numpy()
