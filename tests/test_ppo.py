@@ -235,29 +235,38 @@ def test_a_finished_run_trains_longer_on_resume_with_more_steps_and_nothing_else
         train_ppo(longer.model_copy(update={"learning_rate": 1e-3}), tmp_path, resume=True, progress=False)
 
 
-def test_a_run_cloned_from_the_ceiling_picks_its_actions_and_keeps_its_demonstrations(tmp_path):
+def test_a_run_cloned_from_the_ceiling_picks_its_actions_and_keeps_its_labels(tmp_path):
+    from crowdnav.policies.privileged_rollout import soft_choice
     from crowdnav.training.imitation import DEMONSTRATIONS_FILE, collect_demonstrations
     from crowdnav.training.ppo import make_venv, new_model
 
-    imitation = {"steps": 256, "horizon": 1.0, "epochs": 40, "batch_size": 64}
+    imitation = {"steps": 256, "rounds": 2, "horizon": 1.0, "epochs": 40, "batch_size": 64}
     config = load_ppo_config("smoke", "ppo_group", {"imitation": imitation, "total_steps": 512, "val_episodes": 4})
-    data = collect_demonstrations(make_venv(config, 0), 256, 1.0, config.gamma, config.seed, progress=False)
+    data = collect_demonstrations(make_venv(config, 0), 256, 1.0, 0.0, config.gamma, config.seed, progress=False)
     fresh = new_model(config, make_venv(config, 0)).policy
 
     def agreement(policy) -> float:
         obs = {k: torch.as_tensor(data[k]) for k in policy.observation_space.spaces}
         with torch.no_grad():
-            return float((policy.get_distribution(obs).mode().numpy() == data["action"]).mean())
+            return float((policy.get_distribution(obs).mode().numpy() == data["target"].argmax(axis=1)).mean())
 
     train_ppo(config, tmp_path, progress=False, stop_after=0)
-    saved = np.load(tmp_path / DEMONSTRATIONS_FILE)
-    np.testing.assert_array_equal(saved["action"], data["action"])  # the same decisions, seeded by the run
-    np.testing.assert_array_equal(saved["groups"], data["groups"])
+    first = np.load(tmp_path / DEMONSTRATIONS_FILE.format(round=0))
+    np.testing.assert_array_equal(first["target"], data["target"])  # the ceiling drove round 0, seeded by the run
+    np.testing.assert_array_equal(first["groups"], data["groups"])
+    second = np.load(tmp_path / DEMONSTRATIONS_FILE.format(round=1))  # the cloned policy drove round 1
+    assert len(second["target"]) == 256 and not np.array_equal(second["groups"], first["groups"])
     rows = (tmp_path / "metrics.csv").read_text().splitlines()
     assert rows[1].startswith("imitation,0,")  # the cloned policy is validated before PPO's first step
     cloned = make_policy("ppo_group", config.target_setting(), model=tmp_path / "model.pt").policy
     assert agreement(cloned) > max(0.5, agreement(fresh) + 0.3)
-    # The ceiling chose among the lattice's actions, not always the same one.
-    assert len(np.unique(data["action"])) > 3
+    assert len(np.unique(data["target"].argmax(axis=1))) > 3  # the ceiling chose among the lattice's actions
     with pytest.raises(ValueError, match="needs action_type 'discrete'"):
         load_ppo_config("smoke", "ppo_group", {"imitation": imitation, "action_type": "continuous"})
+    # Soft labels: actions within a few temperatures of the best share its weight; a failure gets none.
+    scores = np.array([[1.0, 0.95, -1e6, 0.5]])
+    np.testing.assert_allclose(soft_choice(scores, 0.0), [[1.0, 0.0, 0.0, 0.0]])
+    soft = soft_choice(scores, 0.1)
+    np.testing.assert_allclose(soft.sum(), 1.0)
+    np.testing.assert_allclose(soft[0, 1] / soft[0, 0], np.exp(-0.5))
+    assert soft[0, 2] == 0.0 or soft[0, 2] < 1e-20

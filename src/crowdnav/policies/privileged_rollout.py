@@ -55,6 +55,12 @@ class PrivilegedRollout:
         return self._sim
 
     def act(self, obs: dict[str, np.ndarray]) -> np.ndarray:
+        return self.actions[np.argmax(self.scores(obs), axis=1)]
+
+    def scores(self, obs: dict[str, np.ndarray]) -> np.ndarray:
+        """The score (E, K) of each lattice action in each env (see the module docstring): a
+        success about 1e6 minus its steps, a running rollout its progress and rewards (metres), a
+        timeout -1e3, a failure about -1e6 plus the steps it lasted."""
         num_envs, max_humans = obs["human_position"].shape[:2]
         k = len(self.actions)
         sim = self._copies(num_envs, max_humans)
@@ -79,5 +85,16 @@ class PrivilegedRollout:
             if not running.any():
                 break
         progress = start - np.hypot(*(s.robot_goal - s.robot_position).T)
-        score = np.where(running, progress + paid, score).reshape(num_envs, k)
-        return self.actions[np.argmax(score, axis=1)]
+        return np.where(running, progress + paid, score).reshape(num_envs, k)
+
+
+def soft_choice(scores: np.ndarray, temperature: float) -> np.ndarray:
+    """A distribution (E, K) over the actions from their scores: exp((score - best) / temperature),
+    normalised, so that actions within a few temperatures of the best share its weight and a
+    failure beside a success gets none; temperature 0 puts all on the best (its first, on ties)."""
+    best = scores.max(axis=1, keepdims=True)
+    if temperature <= 0:
+        weights = (np.arange(scores.shape[1]) == scores.argmax(axis=1)[:, None]).astype(float)
+    else:
+        weights = np.exp(np.maximum((scores - best) / temperature, -50.0))
+    return weights / weights.sum(axis=1, keepdims=True)

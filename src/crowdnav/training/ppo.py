@@ -41,7 +41,7 @@ from crowdnav.sim.metrics import episode_metrics
 from crowdnav.sim.splits import case_seed
 from crowdnav.training.checkpoint import read_checkpoint
 from crowdnav.training.divergence import check_finite
-from crowdnav.training.imitation import ImitationConfig, clone, load_or_collect
+from crowdnav.training.imitation import ImitationConfig, clone, concatenated, load_or_collect
 from crowdnav.training.run_log import RunLog
 
 log = logging.getLogger(__name__)
@@ -145,9 +145,10 @@ PPO_PRESETS: dict[str, dict[str, Any]] = {
     "density_finetune": {"env_preset": "group_strict_ladder", "init_model": "pretrained", "num_envs": 128,
                          "n_steps": 128, "batch_size": 4096, "total_steps": 3_000_000, "learning_rate": 1e-4,
                          "learning_rate_final": 1e-5, "val_every_steps": 250_000, "val_episodes": 240},
-    # The ceiling's decisions across crowd sizes cloned first, then PPO at a low rate with collisions and
-    # intrusions penalised above the progress of a whole crossing.
-    "density_imitation": {"env_preset": "group_strict_ladder", "imitation": {"steps": 131_072}, "num_envs": 128,
+    # The ceiling's choices across crowd sizes cloned first (three DAgger rounds), then PPO at a low rate
+    # with collisions and intrusions penalised above the progress of a whole crossing.
+    "density_imitation": {"env_preset": "group_strict_ladder", "num_envs": 128,
+                          "imitation": {"steps": 32_768, "rounds": 3, "temperature": 0.1},
                           "n_steps": 128, "batch_size": 4096, "total_steps": 2_000_000, "learning_rate": 5e-5,
                           "learning_rate_final": 5e-6, "reward": {"type": "progress", "c_coll": 15, "c_group": 15},
                           "val_every_steps": 131_072, "val_episodes": 240},
@@ -402,6 +403,29 @@ def load_initial_weights(model: PPO, config: PPOConfig) -> None:
                              f"{config.net_arch}, {config.action_type} actions): {err}") from None
 
 
+def imitate(model: PPO, venv: SB3VecEnv, config: PPOConfig, out: Path, robot: Callable[[], PPORobot],
+            progress: bool) -> dict[str, float]:
+    """The imitation rounds before PPO (`crowdnav.training.imitation`): the ceiling drives the first,
+    the policy cloned so far (`robot()`) the others; returns the last fit's statistics."""
+    im = config.imitation
+    assert im is not None
+    actions = venv.env.actions
+    assert actions is not None
+
+    def student(obs: dict[str, np.ndarray]) -> np.ndarray:
+        chosen = robot().act(obs)
+        return np.argmin(((actions[None] - chosen[:, None]) ** 2).sum(-1), axis=1)
+
+    parts, fit = [], {}
+    for round_index in range(im.rounds):
+        driver = None if round_index == 0 else student
+        parts.append(load_or_collect(out, round_index, venv, im, config.gamma, config.seed, driver, progress))
+        fit = clone(model.policy, concatenated(parts), im, config.seed + round_index, progress)
+        log.info("imitation round %d: %d labels, agreement %.2f", round_index, sum(len(p["target"]) for p in parts),
+                 fit["agreement"])
+    return fit
+
+
 def train_ppo(config: PPOConfig, out_dir: str | Path, resume: bool = False, progress: bool = True,
               tensorboard: bool = False, stop_after: int | None = None, device: str = "cpu") -> Path:
     """Train a PPO robot into `out_dir` (model.pt best on validation, checkpoint.pt and its readable
@@ -448,11 +472,8 @@ def train_ppo(config: PPOConfig, out_dir: str | Path, resume: bool = False, prog
     if config.imitation is not None and state.steps == 0:
         callback.init_callback(model)
         started = time.perf_counter()
-        data = load_or_collect(out, venv, config.imitation, config.gamma, config.seed, progress)
-        fit = clone(model.policy, data, config.imitation, config.seed, progress)
+        fit = imitate(model, venv, config, out, callback.robot, progress)
         state.seconds += time.perf_counter() - started
-        log.info("imitation: %d decisions of the ceiling cloned (agreement %.2f)", len(data["action"]),
-                 fit["agreement"])
         callback.validate_and_keep("imitation", {"imitation_" + k: v for k, v in fit.items()})
         callback.clock = time.perf_counter()
     remaining = config.total_steps - state.steps
