@@ -98,7 +98,8 @@ class PPOConfig(BaseModel):
     # Start from trained weights instead of random ones: a model file or training directory of the
     # same policy, or "pretrained" for the shipped model (fine-tuning, e.g. to other crowd sizes).
     init_model: str | None = None
-    # Before PPO, clone the privileged ceiling's decisions on the first stage into the actor and critic.
+    # Before PPO, clone the privileged ceiling's choices on the first stage into the actor (DAgger
+    # rounds, crowdnav.training.imitation).
     imitation: ImitationConfig | None = None
 
     @model_validator(mode="after")
@@ -231,7 +232,8 @@ class RunCallback(BaseCallback):
         return cast(PPO, self.model)
 
     def robot(self) -> PPORobot:
-        return PPORobot(cast(MultiInputActorCriticPolicy, self.model.policy), self.config.observation, self.config.target_setting().robot.v_pref,
+        policy = cast(MultiInputActorCriticPolicy, self.model.policy)
+        return PPORobot(policy, self.config.observation, self.config.target_setting().robot.v_pref,
                         self.config.action_type == "discrete")
 
     def _on_rollout_end(self) -> None:
