@@ -24,10 +24,12 @@ def write_text_atomic(path: str | Path, text: str) -> Path:
 
 
 def write_json_atomic(path: str | Path, data: Any) -> Path:
+    """`data` as indented JSON, written atomically."""
     return write_text_atomic(path, json.dumps(data, indent=2) + "\n")
 
 
 def write_csv_atomic(path: str | Path, rows: list[dict[str, Any]]) -> Path:
+    """`rows` as CSV with the first row's keys as header, written atomically (empty for no rows)."""
     buffer = io.StringIO()
     if rows:
         writer = csv.DictWriter(buffer, fieldnames=list(rows[0]))

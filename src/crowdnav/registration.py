@@ -18,6 +18,7 @@ ENV_PRESETS = {
 
 
 def register_envs() -> None:
+    """Register crowdnav's Gymnasium ids (entry-point strings: nothing heavy is imported)."""
     for env_id, preset in ENV_PRESETS.items():
         if env_id not in gym.registry:
             gym.register(env_id, entry_point="crowdnav.envs.crowd_env:CrowdNavEnv",

@@ -1,0 +1,1 @@
+"""The `crowdnav` command line."""

@@ -62,6 +62,7 @@ def crowd_of(scenario: object) -> str:
 
 
 def cmd_evaluate(args: argparse.Namespace) -> int:
+    """`crowdnav evaluate`: a policy over a split's seeded cases; the metrics table, and the run's files with --out."""
     from crowdnav.evaluation.artifacts import check_output_dir
     from crowdnav.evaluation.evaluate import evaluate, split_seeds, write_evaluation
     from crowdnav.evaluation.summary import format_table
@@ -109,6 +110,7 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
 
 
 def cmd_train(args: argparse.Namespace) -> int:
+    """`crowdnav train`: a value network, a PPO robot or the lookahead predictor, into --out."""
     from crowdnav.presets import parse_override
     from crowdnav.training.run import train_policy
 
@@ -125,6 +127,7 @@ def cmd_train(args: argparse.Namespace) -> int:
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
+    """`crowdnav sweep`: every cell of a sweep spec, on local processes or a Ray cluster."""
     from crowdnav.sweeps import SweepSpecError, load_spec, run_sweep
 
     if args.workers < 1:
@@ -140,6 +143,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
+    """`crowdnav simulate`: play a scene file with a policy and record the episode."""
     from crowdnav.evaluation.replay import replay
     from crowdnav.sim.npz import write_npz_atomic
     from crowdnav.sim.scene_file import ScenarioFileError, load_scenario_file
@@ -167,6 +171,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 
 
 def cmd_render(args: argparse.Namespace) -> int:
+    """`crowdnav render`: pictures or an animation of a recorded episode."""
     from crowdnav.sim.record import load_record
     from crowdnav.viz.animation import animate
     from crowdnav.viz.trajectory import plot_trajectories
@@ -209,6 +214,7 @@ def cmd_render(args: argparse.Namespace) -> int:
 
 
 def cmd_view(args: argparse.Namespace) -> int:
+    """`crowdnav view`: the HTML replay viewer of an evaluation run."""
     from crowdnav.evaluation.runs import load_evaluation
     from crowdnav.viz.viewer import write_viewer
 
@@ -227,6 +233,7 @@ def cmd_view(args: argparse.Namespace) -> int:
 
 
 def cmd_report(args: argparse.Namespace) -> int:
+    """`crowdnav report`: one HTML and Markdown report of evaluation and training runs."""
     from crowdnav.evaluation.artifacts import check_output_dir
     from crowdnav.viz.report import write_report
 
@@ -240,6 +247,7 @@ def cmd_report(args: argparse.Namespace) -> int:
 
 
 def cmd_predict(args: argparse.Namespace) -> int:
+    """`crowdnav predict`: ADE/FDE of a predictor on the five ETH/UCY test sets."""
     from dataclasses import asdict
 
     from crowdnav.atomic_files import write_json_atomic
@@ -263,6 +271,7 @@ def cmd_predict(args: argparse.Namespace) -> int:
 
 
 def cmd_presets(args: argparse.Namespace) -> int:
+    """`crowdnav presets`: one line per shipped setting."""
     from crowdnav.presets import load_preset, preset_names
 
     for name in preset_names():
@@ -273,6 +282,7 @@ def cmd_presets(args: argparse.Namespace) -> int:
 
 
 def cmd_components(args: argparse.Namespace) -> int:
+    """`crowdnav components`: every registered component by kind, its fields and defaults, and the plugins loaded."""
     import crowdnav.envs.observation  # noqa: F401  (each import registers its kind's built-ins)
     import crowdnav.policies  # noqa: F401
     import crowdnav.sim.config  # noqa: F401
@@ -295,6 +305,7 @@ def cmd_components(args: argparse.Namespace) -> int:
 
 
 def cmd_warmup(args: argparse.Namespace) -> int:
+    """`crowdnav warmup`: compile every kernel the shipped presets need, once."""
     from crowdnav.evaluation.warmup import warm_up
 
     tasks = warm_up(progress=not args.quiet)
@@ -303,6 +314,7 @@ def cmd_warmup(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The `crowdnav` argument parser."""
     return build_parsers()[0]
 
 
@@ -445,6 +457,7 @@ def announce_first_run() -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run the command `argv` (default: the process's arguments); returns its exit status."""
     global _first_run
     args = build_parser().parse_args(argv)
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING, format="%(levelname)s %(message)s")

@@ -1,0 +1,1 @@
+"""Recorded pedestrians: readers of the ETH/UCY files and the shipped sample."""

@@ -201,6 +201,7 @@ OBSERVATIONS.register(plain_config("groups", "GroupNav's reduced state, one row 
 
 
 def make_observation(observation: str | ObservationBuilder) -> ObservationBuilder:
+    """The builder a registered name gives (its defaults), or `observation` itself."""
     return OBSERVATIONS.build(observation) if isinstance(observation, str) else observation
 
 
@@ -221,4 +222,5 @@ def record_observations(record: EpisodeRecord) -> dict[str, np.ndarray]:
 
 
 def unbatch(obs: dict[str, np.ndarray], env: int) -> dict[str, np.ndarray]:
+    """Env `env`'s observation out of a batched one."""
     return {k: v[env] for k, v in obs.items()}

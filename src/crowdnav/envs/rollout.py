@@ -56,6 +56,7 @@ def per_human(decision: Decision, state: WorldState) -> np.ndarray | None:
 
 
 def decide(policy: Actor, obs: dict[str, np.ndarray], record: bool) -> tuple[np.ndarray, Decision | None]:
+    """The policy's actions (E, 2) for `obs`, and what it reports of the decision when `record` asks and it can."""
     if record and hasattr(policy, "decide"):
         return policy.decide(obs)
     return policy.act(obs), None

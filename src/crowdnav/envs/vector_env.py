@@ -34,6 +34,7 @@ from crowdnav.sim.state import WorldState
 
 
 def resolve_config(preset: str, config: SimConfig | None, overrides: dict[str, Any] | None) -> SimConfig:
+    """The env's setting: `config` if given (no overrides allowed with it), else the preset with `overrides`."""
     if config is not None:
         if overrides:
             raise ValueError("pass either config or overrides, not both")

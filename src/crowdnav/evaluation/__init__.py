@@ -1,0 +1,1 @@
+"""Evaluation: running policies over seeded cases, summaries, run files, replays."""

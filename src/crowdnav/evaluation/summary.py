@@ -103,6 +103,7 @@ LABELS = {
 
 
 def format_table(summary: dict[str, Estimate | int], title: str) -> str:
+    """A summary as the aligned text table `crowdnav evaluate` prints, under `title`."""
     lines = [title, f"{'metric':<38}{'value':>10}   95% CI"]
     rates = {k: k.removesuffix("_rate").replace("_", " ") + " rate" for k in summary
              if k.endswith("_rate") and k not in LABELS}

@@ -105,6 +105,8 @@ def make_policy(name: str, config: SimConfig, safety_space: float = 0.0, model: 
 
 def load_planner(name: str, config: SimConfig, model: str | Path | None = None,
                  lookahead: str | dict[str, Any] | None = None, components: Components | None = None) -> ValuePlanner:
+    """A value-network planner for `config`: the model at `model` (default: the shipped one), predicting the
+    humans by `lookahead` (default: as it was trained)."""
     from crowdnav.policies.model_files import (
         load_model,  # torch only for the learned robots
     )

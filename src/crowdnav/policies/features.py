@@ -17,6 +17,7 @@ MAP_DIM = MAP_CHANNELS * MAP_CELLS * MAP_CELLS  # values a local map adds to eac
 
 
 def check_map_layout(layout: str) -> None:
+    """Refuse a local-map layout other than MAP_LAYOUTS."""
     if layout not in MAP_LAYOUTS:
         raise ValueError(f"unknown local map layout {layout!r}; choose one of {MAP_LAYOUTS}")
 

@@ -40,11 +40,13 @@ def heading_frames(velocity: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, 
 
 
 def into_frame(vector: torch.Tensor, cos: torch.Tensor, sin: torch.Tensor) -> torch.Tensor:
+    """Vectors (..., 2) turned into the frames given by (cos, sin) of their headings."""
     x, y = vector[..., 0], vector[..., 1]
     return torch.stack([cos * x + sin * y, -sin * x + cos * y], dim=-1)
 
 
 def out_of_frame(vector: torch.Tensor, cos: torch.Tensor, sin: torch.Tensor) -> torch.Tensor:
+    """`into_frame` undone: vectors in those frames back in the world frame."""
     x, y = vector[..., 0], vector[..., 1]
     return torch.stack([cos * x - sin * y, sin * x + cos * y], dim=-1)
 
@@ -118,6 +120,7 @@ class LearnedPredictor:
 
 
 def predictor_file(network: NextVelocityNet, info: dict[str, Any]) -> dict[str, Any]:
+    """What a predictor's model file holds: its weights, how to rebuild it, and `info`."""
     return {"policy": PREDICTOR, "state_dict": network.state_dict(), "options": {"hidden": network.hidden},
             "info": info}
 

@@ -89,4 +89,5 @@ def load_model(path: str | Path, policy: str | None = None) -> tuple[nn.Module, 
 
 
 def pretrained_path(policy: str) -> Path:
+    """Where the model of `policy` shipped with the package lies."""
     return PRETRAINED_DIR / f"{policy}.pt"

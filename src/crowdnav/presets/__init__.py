@@ -16,6 +16,7 @@ class ConfigError(ValueError):
 
 
 def preset_names() -> list[str]:
+    """The names of the shipped settings."""
     return sorted(p.name[:-5] for p in resources.files(__package__).iterdir() if p.name.endswith(".yaml"))
 
 

@@ -1,0 +1,1 @@
+"""The simulator: world state, components, kernels and the setting."""

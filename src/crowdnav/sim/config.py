@@ -41,6 +41,7 @@ class SplitConfig(_Strict):
 
 
 def check_time_step_fits(time_step: float, time_limit: float | None) -> None:
+    """Refuse a time step longer than the time limit."""
     if time_limit is not None and time_step > time_limit:
         raise ValueError(f"time_step={time_step} s is longer than time_limit={time_limit} s: "
                          "an episode must last at least one step")

@@ -58,6 +58,8 @@ def step_group_gaps(record: EpisodeRecord) -> np.ndarray:
 
 
 def episode_metrics(record: EpisodeRecord, gamma: float, discomfort_dist: float) -> EpisodeMetrics:
+    """The field's metrics of one recorded episode (discounted by `gamma` per second at v_pref; discomfort
+    below `discomfort_dist` metres)."""
     t = np.arange(record.steps)
     discount = gamma ** (t * record.time_step * record.robot_v_pref)
     ends = record.step_outcome

@@ -56,6 +56,7 @@ TIMEOUT = register_outcome("timeout", truncation=True)
 
 
 def outcome_kind(name_or_code: str | int) -> OutcomeKind:
+    """The outcome an episode-end name or code stands for."""
     if isinstance(name_or_code, (int, np.integer)):
         if 0 <= int(name_or_code) < len(_KINDS):
             return _KINDS[int(name_or_code)]

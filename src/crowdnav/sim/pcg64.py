@@ -36,6 +36,7 @@ def generator_state(rng: np.random.Generator) -> list[int]:
 
 
 def generator_from_state(values: list[int]) -> np.random.Generator:
+    """A PCG64 generator at the state a snapshot stored (`generator_state`)."""
     bit_generator = np.random.PCG64()
     bit_generator.state = {"bit_generator": "PCG64", "state": {"state": int(values[0]), "inc": int(values[1])},
                            "has_uint32": int(values[2]), "uinteger": int(values[3])}

@@ -68,14 +68,17 @@ class Components:
 
 
 def make_reward(config: SimConfig) -> RewardFn:
+    """The reward the setting names."""
     return REWARDS.build(config.reward)
 
 
 def make_termination(config: SimConfig) -> Termination:
+    """The termination rule the setting names."""
     return TERMINATIONS.build(config.termination)
 
 
 def make_human_model(config: SimConfig) -> HumanModel:
+    """The human model the setting names."""
     return HUMAN_MODELS.build(config.human_model)
 
 

@@ -11,6 +11,7 @@ TRAIN_SPAN = 2**31  # seeds available to the train split
 
 
 def split_start(splits: SplitConfig, split: str) -> int:
+    """The first seed of `split` (val, test or train)."""
     if split not in SPLITS:
         raise ValueError(f"unknown split {split!r}; choose one of {list(SPLITS)}")
     return {"val": 0, "test": splits.val, "train": splits.val + splits.test}[split]
@@ -38,4 +39,5 @@ def split_of(splits: SplitConfig, seed: int) -> str:
 
 
 def random_train_seed(rng: np.random.Generator, splits: SplitConfig) -> int:
+    """A seed of the training split drawn from `rng`."""
     return split_start(splits, "train") + int(rng.integers(0, TRAIN_SPAN))

@@ -25,6 +25,7 @@ OnDone = Callable[[int, dict[str, Any]], None]
 
 
 def run_serial(jobs: list[Job], on_done: OnDone) -> None:
+    """Run the jobs one after another in this process, reporting each to `on_done`."""
     for index, job in enumerate(jobs):
         on_done(index, run_cell(*job))
 

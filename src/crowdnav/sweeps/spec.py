@@ -95,6 +95,7 @@ class SweepSpec(_Strict):
 
 
 def check_param(key: str) -> None:
+    """Refuse a grid parameter that no cell understands."""
     if key not in ("policy", "seed", "model") and not key.startswith(PARAM_PREFIXES):
         raise SweepSpecError(f"unknown cell parameter {key!r}: use policy, seed, model, train.KEY, env.KEY or eval.KEY")
 

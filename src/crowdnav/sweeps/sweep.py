@@ -162,6 +162,7 @@ def mean_interval(values: list[float | None]) -> tuple[float, float, float]:
 
 
 def summary_markdown(groups: dict[tuple, list[dict[str, Any]]], params: list[str]) -> str:
+    """A Markdown table of the cells grouped over seeds: each metric's mean and its Student t interval."""
     keys = [k for k in params if k not in SEED_PARAMS]
     shown = [i for i, k in enumerate(keys) if any(key[i][1] != "" for key in groups)]  # e.g. not a seeds' model
     lines = ["| " + " | ".join([keys[i] for i in shown] + ["seeds"] + [m.replace("_", " ") for m in SUMMARY_METRICS])

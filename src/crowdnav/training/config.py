@@ -97,6 +97,7 @@ TRAIN_PRESETS: dict[str, dict[str, Any]] = {
 
 
 def load_train_config(preset: str, policy: str, overrides: dict[str, Any] | None = None) -> TrainConfig:
+    """A value-network training config: the preset's fields, `policy` and dotted-key `overrides`, checked."""
     if preset not in TRAIN_PRESETS:
         raise ConfigError(f"unknown training preset {preset!r}; choose one of {sorted(TRAIN_PRESETS)}")
     data: dict[str, Any] = {"policy": policy, **TRAIN_PRESETS[preset]}

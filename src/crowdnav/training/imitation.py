@@ -151,4 +151,5 @@ def clone(policy: ActorCriticPolicy, data: dict[str, np.ndarray], config: Imitat
 
 
 def concatenated(parts: list[dict[str, np.ndarray]]) -> dict[str, np.ndarray]:
+    """Rounds of labels as one set (key by key)."""
     return {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}

@@ -159,6 +159,7 @@ PPO_PRESETS: dict[str, dict[str, Any]] = {
 
 
 def load_ppo_config(preset: str, policy: str, overrides: dict[str, Any] | None = None) -> PPOConfig:
+    """A PPO config: the preset's fields, `policy` and dotted-key `overrides`, checked with every stage's setting."""
     if preset not in PPO_PRESETS:
         raise ConfigError(f"unknown PPO preset {preset!r}; choose one of {sorted(PPO_PRESETS)}")
     data = apply_overrides({"policy": policy, **PPO_PRESETS[preset]}, overrides or {})
@@ -204,6 +205,7 @@ class RunState(BaseModel):
 
 
 def model_info(model: PPO, config: PPOConfig, extra: dict[str, Any]) -> dict[str, Any]:
+    """What a PPO model file records beside its weights: spaces, actions, architecture, config and `extra`."""
     obs_space = model.observation_space
     assert isinstance(obs_space, gym.spaces.Dict)
     n = int(model.action_space.n) if isinstance(model.action_space, gym.spaces.Discrete) else 0
@@ -332,6 +334,7 @@ def _arrays(value: Any) -> Any:
 
 
 def checkpoint_state(model: PPO, venv: SB3VecEnv, state: RunState) -> dict[str, Any]:
+    """Everything an exact resume needs, as tensors and plain values."""
     numpy_rng = np.random.get_state(legacy=False)  # SB3 draws the minibatch order from it
     return _tensors({
         "run_state": state.model_dump(), "num_timesteps": int(model.num_timesteps),
@@ -365,6 +368,7 @@ def resume_model(config: PPOConfig, checkpoint: Path, device: str = "cpu") -> tu
 
 
 def make_venv(config: PPOConfig, stage: int) -> SB3VecEnv:
+    """The training envs of curriculum stage `stage`, their spaces sized for every stage's crowd."""
     settings = [config.stage_setting(k) for k in range(len(config.curriculum) + 1)]
     from crowdnav.sim.scenarios import make_scenario
 
@@ -383,6 +387,7 @@ def learning_rate(config: PPOConfig) -> float | Callable[[float], float]:
 
 
 def new_model(config: PPOConfig, venv: SB3VecEnv, device: str = "cpu") -> PPO:
+    """A fresh SB3 PPO with crowdnav's actor-critic on `venv`."""
     return PPO("MultiInputPolicy", venv, n_steps=config.n_steps, batch_size=config.batch_size,
                n_epochs=config.n_epochs, learning_rate=learning_rate(config), gamma=config.gamma,
                gae_lambda=config.gae_lambda, clip_range=config.clip_range, ent_coef=config.ent_coef,

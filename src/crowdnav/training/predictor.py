@@ -60,6 +60,7 @@ PREDICTOR_PRESETS: dict[str, dict[str, Any]] = {
 
 
 def load_predictor_config(preset: str, overrides: dict[str, Any] | None = None) -> PredictorConfig:
+    """A predictor config: the preset's fields and dotted-key `overrides`, checked against each setting named."""
     if preset not in PREDICTOR_PRESETS:
         raise ConfigError(f"unknown predictor preset {preset!r}; choose one of {sorted(PREDICTOR_PRESETS)}")
     try:
@@ -116,6 +117,7 @@ def concatenate_padded(parts: list[dict[str, np.ndarray]]) -> dict[str, np.ndarr
 
 
 def step_tensors(data: dict[str, np.ndarray]) -> dict[str, torch.Tensor]:
+    """Rollout steps as the network's input tensors and the target velocities."""
     return {"humans": torch.as_tensor(data["humans"], dtype=torch.float32),
             "mask": torch.as_tensor(data["human_mask"].astype(bool)),
             "group": torch.as_tensor(data["human_group"], dtype=torch.int64),

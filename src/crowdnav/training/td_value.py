@@ -58,6 +58,7 @@ def sim_configs(config: TrainConfig) -> tuple[SimConfig, SimConfig]:
 
 
 def record_features(network: nn.Module, record: EpisodeRecord) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The network's inputs of every state of a recorded episode: robot rows, human rows, mask."""
     obs = record_observations(record)
     mask = obs["human_mask"].astype(bool)
     robot, humans = joint_features(obs["robot"], obs["humans"], mask, getattr(network, "local_map", None))
@@ -196,12 +197,14 @@ class Run:
 
 
 def write_run_files(out: Path, run: Run) -> None:
+    """The run's train_config.yaml."""
     info = {"crowdnav_version": crowdnav.__version__, "train_config": run.config.model_dump(mode="json"),
             "train_setting": run.train_sim.model_dump(mode="json"), "eval_setting": run.val_sim.model_dump(mode="json")}
     (out / "train_config.yaml").write_text(yaml.safe_dump(info, sort_keys=False))
 
 
 def imitation_phase(run: Run, out: Path, run_log: RunLog, progress: bool) -> None:
+    """Fit the network to the discounted returns of ORCA's demonstrations (resumable)."""
     start = time.perf_counter()
     c, sim = run.config, run.train_sim
     demonstrator = make_policy("orca", sim, c.il_safety_space)
@@ -239,10 +242,12 @@ def keep_best(run: Run, out: Path, row: dict[str, Any]) -> None:
 
 
 def crossed(before: int, after: int, every: int) -> bool:
+    """Whether a multiple of `every` lies in (before, after]."""
     return after // every > before // every
 
 
 def rl_phase(run: Run, out: Path, run_log: RunLog, progress: bool, stop_after: int | None) -> None:
+    """TD learning from the planner's own episodes, validating and checkpointing as it goes (resumable)."""
     c, sim = run.config, run.train_sim
     planner = make_planner(run.network, sim, run.components, c.lookahead, rng=run.rng)
     env = rollout_env(sim, c.envs, planner, run.components)

@@ -1,0 +1,1 @@
+"""Pictures, animations, the replay viewer and reports."""

@@ -29,6 +29,8 @@ def human_colors(record: EpisodeRecord) -> list:
 
 
 def scene_bounds(record: EpisodeRecord, margin: float = 1.0) -> tuple[float, float, float, float]:
+    """The (xmin, xmax, ymin, ymax) metres that hold the robot, its goal, everyone present and the
+    walls of an episode, with `margin`."""
     points = [record.robot_position, record.robot_goal[None]]
     if record.human_position.size:
         points.append(record.human_position[record.present()])

@@ -66,6 +66,7 @@ def _escape(text: str) -> str:
 
 
 def run_summary_line(run: EvaluationRun) -> str:
+    """One line of a run's headline numbers, for the viewer's header."""
     s = run.summary
     parts = [f"{s.get('episodes', len(run.episodes))} episodes"]
     for key, label in (("success_rate", "success"), ("collision_rate", "collision"), ("timeout_rate", "timeout"),

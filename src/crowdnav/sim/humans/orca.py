@@ -44,6 +44,7 @@ class ORCAParams:
 
 
 def orca_params(config: ORCAConfig) -> ORCAParams:
+    """The ORCA kernel's parameters from an ORCA config section."""
     return ORCAParams(config.neighbor_dist, config.max_neighbors, config.time_horizon, config.time_horizon_obst,
                       config.radius_margin)
 

@@ -47,6 +47,7 @@ class SmoothAvoidRewardConfig(ShapedRewardConfig):
 
 
 def common_terms(config: ShapedRewardConfig, ctx: StepContext, outcome: np.ndarray) -> dict[str, np.ndarray]:
+    """The progress, goal, collision and group terms (B,) every shaped reward pays."""
     gap, active = ctx.human_gap, ctx.human_active
     groups = (ctx.group_gap < 0).sum(axis=1) if ctx.group_gap.shape[1] else np.zeros(outcome.shape)
     return {

@@ -18,6 +18,7 @@ from crowdnav.sim.scenarios.square_crossing import SquareCrossing, SquareCrossin
 
 
 def make_scenario(config: ComponentConfig, robot: RobotConfig) -> Scenario:
+    """The scenario a config section names, for a robot of `robot`."""
     return SCENARIOS.build(config, robot)
 
 

@@ -115,6 +115,7 @@ def rejection_sample(draw: Callable[[], T], accept: Callable[[T], bool], what: s
 
 
 def crowded_error(what: str, redrawn: bool) -> PlacementError:
+    """The error of a crowd that does not fit (`redrawn`: after the scene's redraws)."""
     after = f" in any of the scene's redraws ({RESTART_BUDGET} tries)" if redrawn else ""
     return PlacementError(f"could not place {what}{after}: the scene is too crowded for its size "
                           "(use fewer humans or a larger scenario)")

@@ -42,6 +42,7 @@ class Scenes(NamedTuple):
 
 
 def empty_scenes(k: int, n: int) -> Scenes:
+    """Scenes for k scenes of n humans, to be written by a kernel (groups -1, nothing placed)."""
     return Scenes(np.zeros((k, n, 2)), np.zeros((k, n, 2)), np.zeros((k, n)), np.zeros((k, n)),
                   np.full((k, n), -1, dtype=np.int64), np.zeros(k, dtype=bool), np.zeros(k, dtype=bool))
 
