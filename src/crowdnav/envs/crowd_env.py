@@ -61,6 +61,7 @@ class CrowdNavEnv(gym.Env):
         self.episode_seed: int | None = None
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        """Start an episode (seeded like Gymnasium's envs); returns its observation and info."""
         super().reset(seed=seed)
         options = dict(options or {})
         if "episode_seed" in options:
@@ -72,10 +73,12 @@ class CrowdNavEnv(gym.Env):
         return unbatch(obs, 0), {"episode_seed": self.episode_seed}
 
     def step(self, action: Any):
+        """One step of the episode: observation, reward, terminated, truncated, info."""
         obs, reward, terminated, truncated, infos = self.vector.step(np.asarray(action)[None])
         info = {key: value[0].item() if isinstance(value[0], np.generic) else value[0] for key, value in infos.items()}
         info["time"] = self.sim.state.time.item()
         return unbatch(obs, 0), reward.item(), terminated.item(), truncated.item(), info
 
     def render(self) -> np.ndarray | None:
+        """The current frame as an RGB array (render_mode 'rgb_array'), else None."""
         return render_frame(self.sim.state, 0) if self.render_mode == "rgb_array" else None

@@ -55,7 +55,9 @@ HUMAN = HumanColumns(slice(0, 2), slice(2, 4), 4)  # columns of HUMAN_FIELDS
 class ObservationBuilder(Protocol):
     """World state -> observation; `space` is the Gymnasium space of one env's observation."""
 
-    def space(self, max_humans: int, max_walls: int) -> spaces.Dict: ...
+    def space(self, max_humans: int, max_walls: int) -> spaces.Dict:
+        """The Gymnasium space of one env's observation for crowds and walls of these sizes."""
+        ...
 
     def observe(self, state: WorldState) -> dict[str, np.ndarray]:
         """Batched observation (leading axis E) of every env."""
@@ -121,6 +123,7 @@ class DefaultObservation:
     """The full per-human state in the world frame (see the module docstring)."""
 
     def space(self, max_humans: int, max_walls: int) -> spaces.Dict:
+        """robot, humans, human_mask, human_group (and walls, wall_mask where there are walls)."""
         items: dict[str, spaces.Space] = {
             "robot": spaces.Box(-BIG, BIG, (len(ROBOT_FIELDS),), np.float64),
             "humans": spaces.Box(-BIG, BIG, (max_humans, len(HUMAN_FIELDS)), np.float64),
@@ -133,6 +136,7 @@ class DefaultObservation:
         return spaces.Dict(items)
 
     def observe(self, state: WorldState) -> dict[str, np.ndarray]:
+        """Every env's observation, padding zeroed."""
         s = state
         obs = layout(s.robot_position, s.robot_velocity, s.robot_radius, s.robot_goal, s.robot_v_pref,
                      s.robot_heading, s.human_position, s.human_velocity, s.human_radius, s.human_group,
@@ -149,6 +153,7 @@ class GroupObservation(DefaultObservation):
     M is the scenario's maximum number of humans (every walker alone)."""
 
     def space(self, max_humans: int, max_walls: int) -> spaces.Dict:
+        """The default space with one row per group or lone walker instead of one per human."""
         items = dict(super().space(max_humans, max_walls).spaces)
         for key in ("humans", "human_mask", "human_group"):
             del items[key]
@@ -157,6 +162,7 @@ class GroupObservation(DefaultObservation):
         return spaces.Dict(items)
 
     def observe(self, state: WorldState) -> dict[str, np.ndarray]:
+        """Every env's reduced group state."""
         obs = super().observe(state)
         for key in ("humans", "human_mask", "human_group"):
             del obs[key]
@@ -178,6 +184,7 @@ class WorldObservation:
     a planner that may copy the true world (`crowdnav.policies.privileged_rollout`)."""
 
     def space(self, max_humans: int, max_walls: int) -> spaces.Dict:
+        """One Box per field of WORLD_FIELDS, flags as int8."""
         n, w = max_humans, max_walls
         shapes = {"human_position": (n, 2), "human_velocity": (n, 2), "human_goal": (n, 2), "human_radius": (n,),
                   "human_v_pref": (n,), "robot_position": (2,), "robot_velocity": (2,), "robot_goal": (2,),
@@ -188,6 +195,7 @@ class WorldObservation:
         return spaces.Dict({k: items[k] for k in WORLD_FIELDS})
 
     def observe(self, state: WorldState) -> dict[str, np.ndarray]:
+        """A copy of every field of the world state."""
         obs = {name: getattr(state, name).copy() for name in WORLD_FIELDS}
         for flag in ("human_active", "robot_visible", "wall_active"):
             obs[flag] = obs[flag].astype(np.int8)

@@ -35,7 +35,9 @@ from crowdnav.sim.state import WorldState
 class Actor(Protocol):
     """Anything that maps a batched observation to (E, 2) actions."""
 
-    def act(self, obs: dict[str, np.ndarray]) -> np.ndarray: ...
+    def act(self, obs: dict[str, np.ndarray]) -> np.ndarray:
+        """Actions (E, 2) for a batched observation."""
+        ...
 
 
 class Decision(NamedTuple):

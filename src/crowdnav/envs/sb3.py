@@ -35,6 +35,7 @@ class SB3VecEnv(VecEnv):
         return cls(CrowdNavVectorEnv(num_envs, autoreset_mode=AutoresetMode.SAME_STEP, **kwargs))
 
     def reset(self) -> dict[str, np.ndarray]:
+        """Reset every env (seeded by the last `seed` call) and return the batched observation."""
         obs, info = self.env.reset(seed=self._seed, options=self._options_for_reset())
         self._seed = None
         self.reset_infos = [{"episode_seed": int(s)} for s in info["episode_seed"]]
@@ -46,13 +47,16 @@ class SB3VecEnv(VecEnv):
         return options
 
     def seed(self, seed: int | None = None) -> Sequence[None]:
+        """Seed the next reset's episodes."""
         self._seed = seed  # used by the next reset: seeds the generator of training episodes
         return [None] * self.num_envs
 
     def step_async(self, actions: np.ndarray) -> None:
+        """Keep the actions for `step_wait`."""
         self._actions = actions
 
     def step_wait(self):
+        """Step every env with the kept actions, resetting ended ones in the same step (SB3's contract)."""
         obs, reward, terminated, truncated, infos = self.env.step(self._actions)
         done = terminated | truncated
         per_env = [{"outcome": str(o)} for o in infos["outcome"]]
@@ -67,16 +71,21 @@ class SB3VecEnv(VecEnv):
         return obs, reward.astype(np.float32), done, per_env
 
     def close(self) -> None:
+        """Nothing to release."""
         pass
 
     def get_attr(self, attr_name: str, indices: Any = None) -> list[Any]:
+        """The batched env's attribute, once per index asked for."""
         return [getattr(self.env, attr_name)] * len(list(self._get_indices(indices)))
 
     def set_attr(self, attr_name: str, value: Any, indices: Any = None) -> None:
+        """Set the attribute on the batched env (it holds every env)."""
         setattr(self.env, attr_name, value)
 
     def env_method(self, method_name: str, *method_args: Any, indices: Any = None, **method_kwargs: Any) -> list[Any]:
+        """Call the method on the batched env; its result once per index asked for."""
         return [getattr(self.env, method_name)(*method_args, **method_kwargs)] * len(list(self._get_indices(indices)))
 
     def env_is_wrapped(self, wrapper_class: type, indices: Any = None) -> list[bool]:
+        """No env is wrapped."""
         return [False] * len(list(self._get_indices(indices)))

@@ -169,12 +169,14 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
         return self.sim.state
 
     def observe(self) -> dict[str, np.ndarray]:
+        """The batched observation of the current state (with the humans' planned velocities if privileged)."""
         obs = self.observation.observe(self.sim.state)
         if self.privileged:
             obs[PRIVILEGED_KEY] = self.sim.planned_human_velocity().copy()
         return obs
 
     def reset(self, *, seed: int | Sequence[int] | None = None, options: dict[str, Any] | None = None):
+        """Start episodes in every env (or the `reset_mask` ones), seeded by `seed` or by `options`' episode seeds."""
         options = dict(options or {})
         if seed is not None:
             self._seed_rng = np.random.default_rng(seed if isinstance(seed, (int, np.integer)) else list(seed))
@@ -216,6 +218,7 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
         self.episode_seeds[envs] = seeds
 
     def step(self, actions: np.ndarray):
+        """Step every env; ended episodes restart as the autoreset mode says."""
         if not self._started:
             raise RuntimeError("call reset() before step(): no episode has been drawn yet")
         some_ended = np.count_nonzero(self._ended) > 0  # (count_nonzero: faster than .any() on few envs)

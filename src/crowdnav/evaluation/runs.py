@@ -43,6 +43,7 @@ class EvaluationRun:
 
     @property
     def name(self) -> str:
+        """The run's directory name."""
         return self.path.name
 
     def records(self) -> Iterator[EpisodeRecord]:
@@ -51,6 +52,7 @@ class EvaluationRun:
             yield load_record(self.path / "episodes" / f"episode_{row['seed']}.npz")
 
     def title(self) -> str:
+        """The policy, preset and split the run evaluated, in words."""
         m = self.meta
         parts = [str(m.get("policy", "?")), f"on {m['preset']}" if m.get("preset") else "",
                  f"({m['split']} split)" if m.get("split") else ""]

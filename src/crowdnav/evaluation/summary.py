@@ -24,6 +24,7 @@ class Estimate:
     high: float
 
     def as_dict(self) -> dict[str, float]:
+        """The estimate as a plain mapping (value, low, high)."""
         return {"value": self.value, "ci95_low": self.low, "ci95_high": self.high}
 
 

@@ -17,6 +17,7 @@ class RobotPolicy(Protocol):
     made with `privileged=True` adds to the observation."""
 
     def act(self, obs: dict[str, np.ndarray]) -> np.ndarray:
+        """Actions (E, 2) in the kinematics' units for a batched observation."""
         ...
 
 

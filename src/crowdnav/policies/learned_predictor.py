@@ -64,6 +64,7 @@ class NextVelocityNet(nn.Module):
 
     def forward(self, humans: torch.Tensor, mask: torch.Tensor, group: torch.Tensor, robot: torch.Tensor,
                 robot_visible: torch.Tensor) -> torch.Tensor:
+        """Next velocities (B, N, 2) in the world frame, zero for padding."""
         b, n = mask.shape
         position, velocity, radius = humans[..., HUMAN.position], humans[..., HUMAN.velocity], humans[..., HUMAN.radius]
         robot_row = torch.cat([robot[:, ROBOT.position], robot[:, ROBOT.velocity], robot[:, ROBOT.radius, None]], -1)
@@ -112,10 +113,12 @@ class LearnedPredictor:
         self.model_sha256 = model_sha256
 
     def next_velocities(self, obs: dict[str, np.ndarray]) -> np.ndarray:
+        """The network's next velocities (E, N, 2) of the observed humans."""
         with torch.inference_mode():
             return self.network(**predictor_inputs(obs, self.robot_visible)).numpy().astype(np.float64)
 
     def next_humans(self, obs: dict[str, np.ndarray], time_step: float) -> np.ndarray:
+        """The observed humans one step later, at their predicted velocities."""
         return humans_after_step(obs["humans"], self.next_velocities(obs), time_step)
 
 

@@ -49,6 +49,7 @@ class ORCARobot:
         return self._obstacles
 
     def act(self, obs: dict[str, np.ndarray]) -> np.ndarray:
+        """The robot's ORCA velocity among the observed humans (and walls)."""
         robot, humans, p = obs["robot"], obs["humans"], self.params
         agents = self._agents.get(humans.shape[0], humans.shape[1] + 1)
         _fill_agents(robot, humans, obs["human_mask"], float(p.radius_margin + self.safety_space), *agents)

@@ -56,6 +56,7 @@ class PPORobot:
         self.v_pref = v_pref
 
     def act(self, obs: dict[str, np.ndarray]) -> np.ndarray:
+        """The greedy actions of the policy."""
         return self.decide(obs, report=False)[0]
 
     def decide(self, obs: dict[str, np.ndarray], report: bool = True) -> tuple[np.ndarray, Decision | None]:

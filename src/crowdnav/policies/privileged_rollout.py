@@ -55,6 +55,7 @@ class PrivilegedRollout:
         return self._sim
 
     def act(self, obs: dict[str, np.ndarray]) -> np.ndarray:
+        """The first action of the best rollout in each env."""
         return self.actions[np.argmax(self.scores(obs), axis=1)]
 
     def scores(self, obs: dict[str, np.ndarray]) -> np.ndarray:

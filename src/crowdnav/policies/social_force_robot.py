@@ -25,6 +25,7 @@ class SocialForceRobot:
         self.kinematics = kinematics
 
     def act(self, obs: dict[str, np.ndarray]) -> np.ndarray:
+        """The robot's social-force velocity toward its goal among the observed humans."""
         robot = robot_fields(obs)
         humans, mask = obs["humans"], obs["human_mask"].astype(bool)
         e, n = mask.shape

@@ -15,6 +15,7 @@ class StraightLineRobot:
         self.kinematics = kinematics
 
     def act(self, obs: dict[str, np.ndarray]) -> np.ndarray:
+        """Straight at the goal: goal - position, clipped to the preferred speed."""
         robot = robot_fields(obs)
         velocity = preferred_velocity(robot["position"], robot["goal"], robot["v_pref"])
         return velocity_to_action(velocity, robot["heading"], self.kinematics)

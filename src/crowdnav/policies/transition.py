@@ -47,6 +47,7 @@ class ConstantVelocity:
     privileged = False
 
     def next_humans(self, obs: dict[str, np.ndarray], time_step: float) -> np.ndarray:
+        """The humans moved one step at their current velocity."""
         humans = obs["humans"].copy()
         humans[..., HUMAN.position] += humans[..., HUMAN.velocity] * time_step
         return humans
@@ -59,6 +60,7 @@ class SimulatorStep:
     privileged = True
 
     def next_humans(self, obs: dict[str, np.ndarray], time_step: float) -> np.ndarray:
+        """The humans moved one step at the velocity the simulator planned for them."""
         if PRIVILEGED_KEY not in obs:
             raise ValueError(f"the simulator lookahead reads {PRIVILEGED_KEY!r} from the observation: make the env "
                              "with privileged=True (or use transition='constant_velocity')")

@@ -76,6 +76,7 @@ class ValuePlanner:
 
     @property
     def privileged(self) -> bool:
+        """Whether the planner needs the env's privileged observation."""
         return self.transition.privileged
 
     def lookahead(self, obs: dict[str, np.ndarray], with_attention: bool = False) -> Lookahead:
@@ -132,6 +133,7 @@ class ValuePlanner:
         return best
 
     def act(self, obs: dict[str, np.ndarray]) -> np.ndarray:
+        """The best lattice action of each env (or a random one with probability epsilon)."""
         return alone_to_goal(obs, self.actions[self.choose(self.lookahead(obs))])
 
     def decide(self, obs: dict[str, np.ndarray]) -> tuple[np.ndarray, Decision]:

@@ -23,6 +23,7 @@ class Holonomic:
     """Action (vx, vy) in m/s, speed capped at v_pref; heading follows the motion."""
 
     def apply(self, action: np.ndarray, heading: np.ndarray, v_pref: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The action's velocity capped at v_pref, and the heading of the motion (kept when standing)."""
         velocity, new_heading = np.empty(action.shape), np.empty(heading.shape)
         # (NumPy's arctan2: numba's differs from it by 1 ulp on some inputs, and headings are observed)
         holonomic_motion(action, heading, v_pref, np.arctan2(action[:, 1], action[:, 0]), velocity, new_heading)
@@ -44,6 +45,7 @@ class Unicycle:
     """Action (speed in m/s, rotation in rad): turn first, then drive along the new heading."""
 
     def apply(self, action: np.ndarray, heading: np.ndarray, v_pref: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The velocity of a (speed, turn) action from the current heading, and the new heading."""
         speed = np.clip(action[:, 0], 0.0, v_pref)
         new_heading = np.mod(heading + action[:, 1], 2 * np.pi)
         velocity = np.stack([speed * np.cos(new_heading), speed * np.sin(new_heading)], axis=-1)

@@ -51,13 +51,16 @@ class EpisodeRecord:
 
     @property
     def steps(self) -> int:
+        """Steps the episode lasted."""
         return int(self.reward.shape[0])
 
     @property
     def duration(self) -> float:
+        """Seconds the episode lasted."""
         return self.steps * self.time_step
 
     def to_arrays(self) -> dict[str, np.ndarray]:
+        """The record as named arrays (what its .npz file holds)."""
         return {
             "seed": np.array(self.seed), "time_step": np.array(self.time_step),
             "outcome": np.array(self.outcome),

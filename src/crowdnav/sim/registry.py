@@ -83,6 +83,7 @@ class Registry(Generic[T]):
         return decorate
 
     def names(self) -> list[str]:
+        """The registered names (plugins loaded first)."""
         load_plugins()
         return sorted(self._factories)
 
@@ -93,6 +94,7 @@ class Registry(Generic[T]):
         return name
 
     def config_model(self, name: str) -> type[ComponentConfig]:
+        """The config model of the component `name`."""
         return self._configs[self.check(name)]
 
     def parse(self, value: Any) -> ComponentConfig:

@@ -83,6 +83,7 @@ class ScenarioFile(_Strict):
         )
 
     def episode_start(self) -> EpisodeStart:
+        """The scene as an episode's initial state."""
         h = self.humans
         robot = self.robot or RobotSpec(position=(0.0, 0.0), goal=(0.0, 0.0))
         return EpisodeStart(
@@ -133,7 +134,9 @@ class FixedScenario:
         self.max_walls = int(start.walls.shape[0])
 
     def sample(self, rng: np.random.Generator) -> EpisodeStart:
+        """The scene file's episode (the same for every seed)."""
         return self.start
 
     def new_goal(self, rng: np.random.Generator, position: np.ndarray) -> np.ndarray:
+        """The current position: a scene file's humans stay at their goals."""
         return position.copy()

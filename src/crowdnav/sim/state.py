@@ -38,6 +38,7 @@ class EpisodeStart:
 
     @property
     def num_humans(self) -> int:
+        """Humans in the episode."""
         return int(self.human_position.shape[0])
 
 
@@ -67,13 +68,16 @@ class WorldState:
 
     @property
     def num_envs(self) -> int:
+        """E."""
         return int(self.human_position.shape[0])
 
     @property
     def max_humans(self) -> int:
+        """N, the humans each env has room for."""
         return int(self.human_position.shape[1])
 
     def copy(self) -> WorldState:
+        """A deep copy."""
         values: dict[str, Any] = {}
         for f in fields(self):
             value = getattr(self, f.name)

@@ -38,6 +38,7 @@ class CrowdNavTermination:
     time_limit)."""
 
     def __call__(self, ctx: StepContext) -> np.ndarray:
+        """CrowdNav's outcome of each step: collision, success, timeout or running."""
         outcome = np.empty(ctx.min_gap.shape, dtype=np.int8)
         timeout_at = np.inf if ctx.time_limit is None else ctx.time_limit - TIME_EPS
         crowdnav_outcomes(ctx.min_gap, ctx.next_goal_distance, ctx.robot_radius, ctx.elapsed, timeout_at, outcome)
@@ -88,6 +89,7 @@ class GroupTermination:
         self.base = CrowdNavTermination()
 
     def __call__(self, ctx: StepContext) -> np.ndarray:
+        """The group rules' outcome of each step (an intrusion ends it in the strict setting)."""
         outcome = self.base(ctx)
         if self.strict:
             outcome = np.where((outcome != COLLISION) & intruding(ctx), INTRUSION, outcome).astype(np.int8)

@@ -118,9 +118,11 @@ class PPOConfig(BaseModel):
 
     @property
     def observation(self) -> str:
+        """The observation the policy reads."""
         return PPO_POLICIES[self.policy]
 
     def target_setting(self) -> SimConfig:
+        """The setting the run validates on (and trains on in its last stage)."""
         return load_preset(self.env_preset, self.env_overrides)
 
     def stage_setting(self, stage: int) -> SimConfig:
@@ -231,9 +233,11 @@ class RunCallback(BaseCallback):
 
     @property
     def ppo(self) -> PPO:
+        """The SB3 model the callback serves."""
         return cast(PPO, self.model)
 
     def robot(self) -> PPORobot:
+        """The current policy as a crowdnav robot."""
         policy = cast(MultiInputActorCriticPolicy, self.model.policy)
         return PPORobot(policy, self.config.observation, self.config.target_setting().robot.v_pref,
                         self.config.action_type == "discrete")
@@ -283,6 +287,7 @@ class RunCallback(BaseCallback):
             self.save_checkpoint()
 
     def stage_name(self) -> str:
+        """The current stage's name ('target' after the curriculum)."""
         c, s = self.config, self.state
         return c.curriculum[s.stage].name if s.stage < len(c.curriculum) else "target"
 
@@ -296,6 +301,7 @@ class RunCallback(BaseCallback):
         self.model._last_episode_starts = np.ones(self.venv.num_envs, dtype=bool)
 
     def save_checkpoint(self) -> None:
+        """Write the checkpoint and its readable state."""
         self.pending = False
         save_atomic(checkpoint_state(self.ppo, self.venv, self.state), self.out / CHECKPOINT_FILE)
         write_text_atomic(self.out / STATE_FILE, self.state.model_dump_json())

@@ -64,6 +64,7 @@ class ReplayMemory:
             self.size = min(self.size + count, self.capacity)
 
     def sample(self, rng: np.random.Generator, batch_size: int) -> Batch:
+        """A random minibatch of stored samples."""
         idx = rng.integers(0, self.size, batch_size)
         return Batch(**{name: getattr(self, name)[idx] for name in self.fields})
 
@@ -72,5 +73,6 @@ class ReplayMemory:
         return {**{k: torch.from_numpy(getattr(self, k)) for k in self.fields}, "size": self.size, "next": self.next}
 
     def load_state_dict(self, state: dict) -> None:
+        """Restore the memory from `state_dict`'s arrays."""
         for k, v in state.items():
             setattr(self, k, v.numpy() if isinstance(v, torch.Tensor) else v)

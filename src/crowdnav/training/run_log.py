@@ -75,6 +75,7 @@ class RunLog:
         tmp.replace(self.path)
 
     def append(self, row: dict[str, Any]) -> None:
+        """Append one row (and log it to TensorBoard when asked)."""
         new = not self.path.exists()
         with self.path.open("a", newline="") as f:
             writer = csv.DictWriter(f, fieldnames=self.fields)
@@ -89,5 +90,6 @@ class RunLog:
             self.writer.flush()
 
     def close(self) -> None:
+        """Close the TensorBoard writer."""
         if self.writer is not None:
             self.writer.close()

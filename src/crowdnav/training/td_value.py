@@ -166,6 +166,7 @@ class Run:
         self.phase, self.episodes, self.best, self.seconds = "il", 0, -math.inf, 0.0
 
     def state_dict(self) -> dict[str, Any]:
+        """Where the run stands, as plain values and arrays (for the checkpoint)."""
         return {"network": self.network.state_dict(), "target": self.target.state_dict(),
                 "optimizer": self.optimizer.state_dict(), "memory": self.memory.state_dict(),
                 "rng": self.rng.bit_generator.state,
@@ -173,6 +174,7 @@ class Run:
                 "config": self.config.model_dump()}
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
+        """Put the run back where `state_dict` left it."""
         # Re-validating fills fields added since the checkpoint was written with their defaults.
         # rl_episodes may differ: a longer run plays the same first episodes (exactly so when the
         # shorter length is a multiple of envs, since a last partial rollout drops episodes).
@@ -192,6 +194,7 @@ class Run:
 
     @property
     def step_discount(self) -> float:
+        """The discount of one step at v_pref."""
         c = self.train_sim
         return c.gamma ** (c.time_step * c.robot.v_pref)
 

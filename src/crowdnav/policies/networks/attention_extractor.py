@@ -63,10 +63,12 @@ class AttentionExtractor(BaseFeaturesExtractor):
         self.attend = mlp(2 * embed, (embed, 1))
 
     def forward(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
+        """The features the actor and critic read."""
         features, _ = self.features_and_attention(obs)
         return features
 
     def features_and_attention(self, obs: dict[str, torch.Tensor]) -> tuple[torch.Tensor, torch.Tensor]:
+        """The features and the attention weights over the entities."""
         self_state, entities = robot_frame(obs["robot"], obs[self.entities])
         mask = obs[self.mask_key] > 0.5
         b, m, _ = entities.shape

@@ -24,6 +24,7 @@ class LSTMRL(nn.Module):
         self.value = mlp(robot_dim + hidden, (150, 100, 100, 1))
 
     def forward(self, self_state: torch.Tensor, humans: torch.Tensor, mask: torch.Tensor) -> dict[str, torch.Tensor]:
+        """The value of each joint state: {'value': (B,)}."""
         b = humans.shape[0]
         # Real humans first, farthest to closest; padding last and cut off by the packing.
         key = torch.where(mask, -humans[..., DISTANCE], torch.full_like(humans[..., DISTANCE], float("inf")))

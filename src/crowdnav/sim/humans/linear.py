@@ -16,6 +16,7 @@ class LinearHumans:
     """Walk straight at the preferred velocity (goal - position, clipped to v_pref)."""
 
     def velocities(self, state: WorldState, time_step: float, running: np.ndarray) -> np.ndarray:
+        """goal - position, clipped to v_pref (zero for the inactive)."""
         velocity = preferred_velocity(state.human_position, state.human_goal, state.human_v_pref)
         return np.where(state.human_active[..., None], velocity, 0.0)
 
@@ -24,6 +25,7 @@ class StaticHumans:
     """Stand still."""
 
     def velocities(self, state: WorldState, time_step: float, running: np.ndarray) -> np.ndarray:
+        """Zero for everyone."""
         return np.zeros_like(state.human_position)
 
 

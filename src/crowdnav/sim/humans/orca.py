@@ -63,6 +63,7 @@ class ORCAHumans:
         self._settings = params.settings(0.25)
 
     def velocities(self, state: WorldState, time_step: float, running: np.ndarray) -> np.ndarray:
+        """ORCA's new velocities of the running envs' humans."""
         p, s, o = self.params, state, state.obstacles
         agents = self._agents.get(s.num_envs, s.max_humans + 1)
         fill_agents(s.human_position, s.human_velocity, s.human_radius, s.human_v_pref, s.human_active, s.human_goal,

@@ -510,6 +510,7 @@ class AgentArrays:
         self._arrays: ORCAAgents | None = None
 
     def get(self, num_envs: int, num_agents: int) -> ORCAAgents:
+        """The kernel's arrays for this batch shape (allocated again only when it changes)."""
         shape = (num_envs, num_agents)
         if self._arrays is None or self._arrays.position.shape[:2] != shape:
             self._arrays = ORCAAgents(np.empty(shape + (2,)), np.empty(shape + (2,)), np.empty(shape), np.empty(shape),

@@ -75,6 +75,7 @@ class SocialForceHumans:
         self.threads = threads
 
     def velocities(self, state: WorldState, time_step: float, running: np.ndarray) -> np.ndarray:
+        """Social force's new velocities of the running envs' humans."""
         e = state.num_envs
         position = np.concatenate([state.human_position, state.robot_position[:, None]], axis=1)
         velocity = np.concatenate([state.human_velocity, state.robot_velocity[:, None]], axis=1)

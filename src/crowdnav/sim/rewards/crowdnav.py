@@ -39,6 +39,7 @@ class CrowdNavReward:
     discomfort_factor: float = 0.5
 
     def __call__(self, ctx: StepContext, outcome: np.ndarray) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+        """CrowdNav's reward and its terms."""
         terms = np.empty((4,) + outcome.shape)  # reward, success, collision, discomfort
         crowdnav_rewards(outcome, ctx.min_gap, self.success, self.collision, self.discomfort_dist,
                          self.discomfort_factor * ctx.time_step, terms)

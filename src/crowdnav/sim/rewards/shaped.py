@@ -70,6 +70,7 @@ class ProgressReward:
         self.config = config
 
     def __call__(self, ctx: StepContext, outcome: np.ndarray) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+        """The reward and its terms."""
         c, gap = self.config, ctx.human_gap
         close = ctx.human_active & (gap >= c.d_coll) & (gap <= c.d_disc)
         terms = common_terms(c, ctx, outcome)
@@ -84,6 +85,7 @@ class SmoothAvoidReward:
         self.config = config
 
     def __call__(self, ctx: StepContext, outcome: np.ndarray) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+        """The reward and its terms."""
         c = self.config
         terms = common_terms(c, ctx, outcome)
         terms["avoid"] = -c.c_avoid * np.where(ctx.human_active, c.d_disc - ctx.human_gap, 0.0).sum(axis=1)

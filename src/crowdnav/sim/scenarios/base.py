@@ -187,14 +187,17 @@ class Placement:
 
     @property
     def positions(self) -> np.ndarray:
+        """Starts (K, 2) of the agents placed so far."""
         return self._positions[: self.count]
 
     @property
     def goals(self) -> np.ndarray:
+        """Goals (K, 2) of the agents placed so far."""
         return self._goals[: self.count]
 
     @property
     def radii(self) -> np.ndarray:
+        """Radii (K,) of the agents placed so far."""
         return self._radii[: self.count]
 
     def start_is_free(self, position: np.ndarray, radius: float) -> bool:
@@ -212,9 +215,11 @@ class Placement:
         return clear
 
     def goal_is_free(self, goal: np.ndarray, radius: float) -> bool:
+        """A new goal keeps clear of every placed agent's goal."""
         return not (_distance(self.goals, goal) < radius + self.radii + self.clearance).any()
 
     def add(self, position: np.ndarray, goal: np.ndarray, radius: float) -> None:
+        """Place an agent."""
         if self.count == len(self._radii):
             self._positions, self._goals = (np.concatenate([a, np.zeros_like(a)]) for a in (self._positions, self._goals))
             self._radii = np.concatenate([self._radii, np.zeros_like(self._radii)])

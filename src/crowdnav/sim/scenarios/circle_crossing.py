@@ -63,6 +63,7 @@ class CircleCrossing:
         self.max_humans = config.num_humans
 
     def sample(self, rng: np.random.Generator) -> EpisodeStart:
+        """Initial state of one episode."""
         r = self.config.circle_radius
         placement = Placement(np.array([0.0, -r]), np.array([0.0, r]), self.robot.radius, self.config.spawn_clearance)
         v_prefs = []
@@ -73,6 +74,7 @@ class CircleCrossing:
         return episode(placement, v_prefs, self.robot, np.pi / 2)
 
     def place_human(self, rng: np.random.Generator, placement: Placement, radius: float, v_pref: float) -> None:
+        """Add one human of this scenario's kind to the placement."""
         place_circle_crosser(rng, placement, radius, v_pref, self.config.circle_radius)
 
     def sample_batch(self, rngs: list[np.random.Generator]) -> EpisodeStarts:
@@ -96,6 +98,7 @@ class CircleCrossing:
                              robot_v_pref=self.robot.v_pref, robot_heading=np.pi / 2)
 
     def new_goal(self, rng: np.random.Generator, position: np.ndarray) -> np.ndarray:
+        """A random point on the circle."""
         angle = rng.random() * 2 * np.pi
         return self.config.circle_radius * np.array([np.cos(angle), np.sin(angle)])
 

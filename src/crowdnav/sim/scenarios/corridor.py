@@ -49,6 +49,7 @@ class Corridor:
         return float((rng.random() * 2 - 1) * room)
 
     def sample(self, rng: np.random.Generator) -> EpisodeStart:
+        """Initial state of one episode."""
         c = self.config
         end = c.corridor_length / 2 - END_MARGIN
         placement = Placement(np.array([-end, 0.0]), np.array([end, 0.0]), self.robot.radius, c.spawn_clearance)
@@ -63,6 +64,7 @@ class Corridor:
         return episode(placement, v_prefs, self.robot, 0.0, walls=self.walls)
 
     def new_goal(self, rng: np.random.Generator, position: np.ndarray) -> np.ndarray:
+        """A point near the corridor's other end, in a random lane."""
         end = self.config.corridor_length / 2 - END_MARGIN
         return np.array([-np.sign(position[0]) * end or end, self._lane(rng, self.config.human_radius)])
 

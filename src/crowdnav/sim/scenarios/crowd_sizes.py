@@ -72,6 +72,7 @@ class CrowdSizes:
         return int(rng.integers(len(self.rungs)))
 
     def sample(self, rng: np.random.Generator) -> EpisodeStart:
+        """Initial state of one episode, its rung drawn first."""
         return sample_episode(self.rungs[self._rung(rng)], rng)
 
     def sample_batch(self, rngs: list[np.random.Generator]) -> EpisodeStarts:
@@ -99,6 +100,7 @@ class CrowdSizes:
                              human_group=group, human_count=count)
 
     def new_goal(self, rng: np.random.Generator, position: np.ndarray) -> np.ndarray:
+        """The antipode."""
         return -position
 
 

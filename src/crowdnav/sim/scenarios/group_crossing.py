@@ -58,6 +58,7 @@ class GroupCrossing:
         self.max_humans = config.num_humans
 
     def sample(self, rng: np.random.Generator) -> EpisodeStart:
+        """Initial state of one episode."""
         c = self.config
         r = c.circle_radius
         placement = Placement(np.array([0.0, -r]), np.array([0.0, r]), self.robot.radius, c.spawn_clearance)
@@ -113,6 +114,7 @@ class GroupCrossing:
                              robot_v_pref=self.robot.v_pref, robot_heading=np.pi / 2, human_group=group)
 
     def new_goal(self, rng: np.random.Generator, position: np.ndarray) -> np.ndarray:
+        """The antipode."""
         return -position.copy()
 
 

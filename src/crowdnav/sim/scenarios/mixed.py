@@ -53,6 +53,7 @@ class Mixed:
         self.max_humans = config.num_humans
 
     def sample(self, rng: np.random.Generator) -> EpisodeStart:
+        """Initial state of one episode."""
         r = self.config.circle_radius
         placement = Placement(np.array([0.0, -r]), np.array([0.0, r]), self.robot.radius, self.config.spawn_clearance)
         static = rng.random() < STATIC_SHARE
@@ -77,6 +78,7 @@ class Mixed:
         return episode(placement, v_prefs, self.robot, np.pi / 2)
 
     def new_goal(self, rng: np.random.Generator, position: np.ndarray) -> np.ndarray:
+        """The current position: mixed crossers stop at their goal."""
         return position.copy()
 
 

@@ -173,6 +173,7 @@ class Recorded:
         return rejection_sample(draw, fits, "the robot's crossing of the scene")
 
     def new_goal(self, rng: np.random.Generator, position: np.ndarray) -> np.ndarray:
+        """Where the person stands (recorded people leave at the end of their track instead)."""
         return position.copy()  # recorded people leave at the end of their track instead
 
 

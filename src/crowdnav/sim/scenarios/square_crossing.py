@@ -54,9 +54,11 @@ class SquareCrossing(CircleCrossing):
         return self._batch_starts(rngs, words, scenes, "a square crosser")
 
     def place_human(self, rng: np.random.Generator, placement: Placement, radius: float, v_pref: float) -> None:
+        """Add one square crosser to the placement."""
         place_square_crosser(rng, placement, radius, self.config.square_width)
 
     def new_goal(self, rng: np.random.Generator, position: np.ndarray) -> np.ndarray:
+        """A random point in the other half of the square."""
         width = self.config.square_width
         sign = -np.sign(position[0]) or 1.0
         return np.array([rng.random() * width * 0.5 * sign, (rng.random() - 0.5) * width])
