@@ -269,3 +269,11 @@ def test_a_ppo_rollout_longer_than_the_run_is_refused_before_any_env_is_built(tm
                  "--out", str(tmp_path / "run")]) == 2
     assert "one rollout (num_envs=100000 x n_steps=64" in capsys.readouterr().err
     assert not (tmp_path / "run").exists()
+
+
+def test_a_record_that_is_no_npz_archive_gets_our_message_not_numpys_pickle_advice(tmp_path, capsys):
+    junk = tmp_path / "episode_1.npz"
+    junk.write_bytes(b"not an archive at all")
+    assert main(["render", str(junk), "--format", "png"]) == 2
+    err = capsys.readouterr().err
+    assert "not an .npz archive of arrays" in err and "pickle" not in err

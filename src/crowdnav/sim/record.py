@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -93,6 +94,8 @@ FINITE_FIELDS = ("robot_position", "robot_velocity", "robot_heading", "robot_goa
 def load_record(path: str | Path) -> EpisodeRecord:
     """Read a record written by `save_record`; raises ValueError naming what is missing."""
     path = Path(path)
+    if path.is_file() and not zipfile.is_zipfile(path):  # (numpy would take it for a pickle and advise loading it)
+        raise ValueError(f"{path} is not an episode record: not an .npz archive of arrays")
     try:
         data = np.load(path, allow_pickle=False)
     except (OSError, ValueError) as err:
