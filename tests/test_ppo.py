@@ -269,4 +269,4 @@ def test_a_run_cloned_from_the_ceiling_picks_its_actions_and_keeps_its_labels(tm
     soft = soft_choice(scores, 0.1)
     np.testing.assert_allclose(soft.sum(), 1.0)
     np.testing.assert_allclose(soft[0, 1] / soft[0, 0], np.exp(-0.5))
-    assert soft[0, 2] == 0.0 or soft[0, 2] < 1e-20
+    assert soft[0, 2] < 1e-20

@@ -251,7 +251,7 @@ class RunCallback(BaseCallback):
             return
         s.next_val = s.steps + c.val_every_steps
         row = self.validate_and_keep("ppo")
-        stage = c.curriculum[s.stage] if s.stage < len(c.curriculum) else None
+        stage = self.current_stage()
         promote = stage is not None and stage.max_steps is not None and s.steps - s.stage_start >= stage.max_steps
         if stage is not None and stage.promote_success is not None:
             promote |= row["stage_success"] >= stage.promote_success
@@ -265,7 +265,7 @@ class RunCallback(BaseCallback):
         c, s = self.config, self.state
         row: dict[str, Any] = {"phase": phase, "steps": s.steps, "stage": self.stage_name()}
         row |= validate(self.robot(), c.target_setting(), c.val_episodes)
-        stage = c.curriculum[s.stage] if s.stage < len(c.curriculum) else None
+        stage = self.current_stage()
         if stage is not None and stage.promote_success is not None:
             in_stage = validate(self.robot(), c.stage_setting(s.stage).model_copy(
                 update={"reward": c.target_setting().reward}), c.val_episodes)
@@ -286,10 +286,15 @@ class RunCallback(BaseCallback):
         if self.pending:
             self.save_checkpoint()
 
+    def current_stage(self) -> CurriculumStage | None:
+        """The curriculum stage the run is in (None once at the target)."""
+        s, c = self.state, self.config
+        return c.curriculum[s.stage] if s.stage < len(c.curriculum) else None
+
     def stage_name(self) -> str:
         """The current stage's name ('target' after the curriculum)."""
-        c, s = self.config, self.state
-        return c.curriculum[s.stage].name if s.stage < len(c.curriculum) else "target"
+        stage = self.current_stage()
+        return stage.name if stage is not None else "target"
 
     def advance(self) -> None:
         """Move the running env to the next stage; episodes in flight end with the rollout."""
@@ -416,17 +421,17 @@ def load_initial_weights(model: PPO, config: PPOConfig) -> None:
                              f"{config.net_arch}, {config.action_type} actions): {err}") from None
 
 
-def imitate(model: PPO, venv: SB3VecEnv, config: PPOConfig, out: Path, robot: Callable[[], PPORobot],
+def imitate(model: PPO, venv: SB3VecEnv, config: PPOConfig, out: Path, robot: PPORobot,
             progress: bool) -> dict[str, float]:
     """The imitation rounds before PPO (`crowdnav.training.imitation`): the ceiling drives the first,
-    the policy cloned so far (`robot()`) the others; returns the last fit's statistics."""
+    `robot` (the model's policy, cloned so far) the others; returns the last fit's statistics."""
     im = config.imitation
     assert im is not None
     actions = venv.env.actions
     assert actions is not None
 
     def student(obs: dict[str, np.ndarray]) -> np.ndarray:
-        chosen = robot().act(obs)
+        chosen = robot.act(obs)
         return np.argmin(((actions[None] - chosen[:, None]) ** 2).sum(-1), axis=1)
 
     parts, fit = [], {}
@@ -485,7 +490,7 @@ def train_ppo(config: PPOConfig, out_dir: str | Path, resume: bool = False, prog
     if config.imitation is not None and state.steps == 0:
         callback.init_callback(model)
         started = time.perf_counter()
-        fit = imitate(model, venv, config, out, callback.robot, progress)
+        fit = imitate(model, venv, config, out, callback.robot(), progress)
         state.seconds += time.perf_counter() - started
         callback.validate_and_keep("imitation", {"imitation_" + k: v for k, v in fit.items()})
         callback.clock = time.perf_counter()

@@ -11,6 +11,7 @@ is kept as predictor.pt.
 from __future__ import annotations
 
 import logging
+import time
 from functools import partial
 from pathlib import Path
 from typing import Any
@@ -143,8 +144,6 @@ def evaluate_mse(network: NextVelocityNet, data: dict[str, torch.Tensor]) -> tup
 
 def train_predictor(config: PredictorConfig, out_dir: str | Path, progress: bool = True) -> Path:
     """Collect the rollouts, fit the network, keep the best epoch as `out_dir`/predictor.pt."""
-    import time
-
     out = Path(out_dir)
     if (out / "metrics.csv").exists():
         raise ValueError(f"{out} already holds a predictor run: pick a new --out (a run takes minutes; it has "
