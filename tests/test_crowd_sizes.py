@@ -70,7 +70,25 @@ def test_the_crowd_size_presets_are_the_ladders_rungs(preset, humans, groups, ra
         humans, groups, radius, limit)
     assert c.termination.type == "groups" and c.termination.intrusion == "end" and c.robot.visible
     rung = next(r for r in load_preset("group_strict_ladder").scenario.rungs if r.num_humans == humans)
-    assert (rung.num_groups, rung.circle_radius) == (groups, radius)
+    assert (rung.num_groups, rung.circle_radius, rung.time_limit) == (groups, radius, limit)
+
+
+def test_each_episode_times_out_at_its_rungs_limit_or_the_settings_if_shorter():
+    # Three empty rungs: 2 s, 5 s (above the setting's 3 s) and none; a robot that stands still.
+    rungs = [{"num_humans": 0, "num_groups": 0, "circle_radius": 5.0, "time_limit": t} for t in (2.0, 5.0, None)]
+    config = load_preset("group_strict_ladder", {"scenario.rungs": rungs, "time_limit": 3.0})
+    for batched in (True, False):
+        sim = CrowdSimulator(config, num_envs=30)
+        if not batched:
+            sim.scenario.sample_batch = None
+        sim.reset(list(range(30)))
+        limits = sim.state.time_limit.copy()
+        assert set(limits) == {2.0, 3.0}
+        ended_at = np.full(30, np.nan)
+        for step in range(1, 13):
+            result = sim.step(np.zeros((30, 2)), np.isnan(ended_at))
+            ended_at[np.isnan(ended_at) & result.truncated] = step * config.time_step
+        np.testing.assert_array_equal(ended_at, limits)
 
 
 def record(speeds: list[float], goal_distance: float = 5.0, time_step: float = 0.25) -> EpisodeRecord:

@@ -32,9 +32,14 @@ def test_progress_reward_terms_by_hand():
     assert terms["progress"][0] == pytest.approx(2.0 * 0.25)
     assert terms["discomfort"][0] == pytest.approx(-3.0 * (0.2 - lone_gap))
     assert terms["goal"][0] == 0.0 and terms["collision"][0] == 0.0 and terms["group"][0] == 0.0
+    assert terms["time"][0] == 0.0  # no cost of time by default
     assert total[0] == pytest.approx(sum(t[0] for t in terms.values()))
     _, terms = ProgressReward(config)(ctx, np.array([SUCCESS]))
     assert terms["goal"][0] == config.c_goal
+    timed = ProgressRewardConfig(c_prog=2.0, c_disc=3.0, c_group=7.0, c_time=0.4)
+    timed_total, terms = ProgressReward(timed)(ctx, np.array([RUNNING]))
+    assert terms["time"][0] == pytest.approx(-0.4 * 0.25)  # per second, a step of 0.25 s
+    assert timed_total[0] == pytest.approx(total[0] - 0.1)
 
 
 def test_smooth_avoid_sums_over_every_human_and_penalises_group_space():

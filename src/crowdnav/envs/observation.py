@@ -176,7 +176,7 @@ class GroupObservation(DefaultObservation):
 
 WORLD_FIELDS = ("human_position", "human_velocity", "human_goal", "human_radius", "human_v_pref", "human_group",
                 "human_active", "robot_position", "robot_velocity", "robot_goal", "robot_radius", "robot_v_pref",
-                "robot_heading", "robot_visible", "walls", "wall_active", "time")
+                "robot_heading", "robot_visible", "walls", "wall_active", "time", "time_limit")
 
 
 class WorldObservation:
@@ -191,6 +191,7 @@ class WorldObservation:
                   "robot_radius": (), "robot_v_pref": (), "robot_heading": (), "walls": (w, 4), "time": ()}
         items: dict[str, spaces.Space] = {k: spaces.Box(-BIG, BIG, shape, np.float64) for k, shape in shapes.items()}
         items["human_group"] = spaces.Box(-1, np.iinfo(np.int32).max, (n,), np.int64)
+        items["time_limit"] = spaces.Box(0.0, np.inf, (), np.float64)  # inf without a clock
         items.update(human_active=mask_space(n), robot_visible=spaces.Box(0, 1, (), np.int8), wall_active=mask_space(w))
         return spaces.Dict({k: items[k] for k in WORLD_FIELDS})
 

@@ -154,7 +154,8 @@ class CrowdSimulator:
         batched = getattr(self.scenario, "sample_batch", None)
         if batched is not None and env_ids:
             rngs = [np.random.default_rng(seed) for seed in seeds]
-            load_episodes(self.state, np.array(env_ids), batched(rngs), self.config.robot.visible)
+            load_episodes(self.state, np.array(env_ids), batched(rngs), self.config.robot.visible,
+                          self.config.time_limit)
             for env, rng in zip(env_ids, rngs):
                 self.rngs[env] = rng
         else:
@@ -163,7 +164,7 @@ class CrowdSimulator:
                 start = sample_episode(self.scenario, self.rngs[env], split_of(self.config.splits, seed))
                 if start.walls.size and env not in walled:
                     walled.append(env)
-                load_episode(self.state, env, start, self.config.robot.visible, self.time_step)
+                load_episode(self.state, env, start, self.config.robot.visible, self.time_step, self.config.time_limit)
         if walled:
             rebuild_obstacles(self.state, walled)
         reset = np.zeros(self.num_envs, dtype=bool)
@@ -221,7 +222,7 @@ class CrowdSimulator:
         s, dt = self.state, self.time_step
         return step_context(dt, s.robot_position, robot_velocity, s.robot_radius, s.robot_goal, s.human_position,
                             s.human_velocity, s.human_radius, s.human_active, s.human_group, s.time + dt,
-                            self.config.time_limit)
+                            s.time_limit)
 
     def follow_tracks(self, envs: np.ndarray) -> None:
         """Humans on recorded tracks enter and leave the `envs` (E,) as `crowdnav.sim.tracks` says."""

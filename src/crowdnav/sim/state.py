@@ -19,6 +19,7 @@ class EpisodeStart:
     human_group (N,); robot_* are (2,) vectors or floats; walls (W, 4) segments [x1, y1, x2, y2].
     Humans on recorded tracks (`crowdnav.sim.tracks`) have human_track (N, K, 2), a position every
     track_step seconds from the episode's start, NaN while the person is not in the scene.
+    time_limit: the episode's own limit in seconds (None: the setting's; the shorter one holds).
     """
 
     human_position: np.ndarray
@@ -35,6 +36,7 @@ class EpisodeStart:
     walls: np.ndarray
     human_track: np.ndarray | None = None
     track_step: float = 0.0
+    time_limit: float | None = None
 
     @property
     def num_humans(self) -> int:
@@ -64,6 +66,7 @@ class WorldState:
     wall_active: np.ndarray  # (E, W) bool
     obstacles: ObstacleArrays  # RVO2 vertices of the walls, rebuilt when walls change
     time: np.ndarray  # (E,) seconds since the episode began
+    time_limit: np.ndarray  # (E,) seconds the episode may last, inf without a clock
     human_track: np.ndarray  # (E, N, K, 2) tracked positions at each step, NaN off track; K = 0 without tracks
 
     @property
@@ -108,6 +111,7 @@ def empty_state(num_envs: int, max_humans: int, max_walls: int, track_points: in
         wall_active=np.zeros((e, w), dtype=bool),
         obstacles=build_obstacles(np.zeros((e, 0, 4))),
         time=np.zeros(e),
+        time_limit=np.full(e, np.inf),
         human_track=np.full((e, n, track_points, 2), np.nan),
     )
 
@@ -118,7 +122,8 @@ class EpisodeStarts:
     batched scenario draws them: human_position, human_goal (K, N, 2); human_radius,
     human_v_pref (K, N); the humans start at rest, in the groups of human_group (K, N; -1 for a
     lone walker) or, without it, all alone; the first human_count (K,) of each episode are real
-    (all N without it). The robot's start and goal are (2,) for every episode or (K, 2)."""
+    (all N without it). The robot's start and goal are (2,) for every episode or (K, 2).
+    time_limit (K,): each episode's own limit in seconds (None: the setting's; the shorter holds)."""
 
     human_position: np.ndarray
     human_goal: np.ndarray
@@ -131,9 +136,11 @@ class EpisodeStarts:
     robot_heading: float
     human_group: np.ndarray | None = None
     human_count: np.ndarray | None = None  # (K,) humans of each episode (the rest padding); None: all N
+    time_limit: np.ndarray | None = None
 
 
-def load_episodes(state: WorldState, envs: np.ndarray, starts: EpisodeStarts, robot_visible: bool) -> None:
+def load_episodes(state: WorldState, envs: np.ndarray, starts: EpisodeStarts, robot_visible: bool,
+                  time_limit: float | None) -> None:
     """`load_episode` for envs (K,) at once (obstacles not rebuilt)."""
     n = starts.human_position.shape[1]
     if n > state.max_humans:
@@ -149,12 +156,13 @@ def load_episodes(state: WorldState, envs: np.ndarray, starts: EpisodeStarts, ro
     state.human_group[envs] = -1
     if starts.human_group is not None:
         state.human_group[envs, :n] = starts.human_group
-    _load_robot(state, envs, starts, robot_visible)
+    _load_robot(state, envs, starts, robot_visible, time_limit)
 
 
 def _load_robot(state: WorldState, envs: int | np.ndarray, start: EpisodeStart | EpisodeStarts,
-                robot_visible: bool) -> None:
-    """The robot's start (at rest) and the episode clock, in env(s) `envs`."""
+                robot_visible: bool, time_limit: float | None) -> None:
+    """The robot's start (at rest) and the episode clock, in env(s) `envs`; the episode's limit is
+    the setting's `time_limit` or the start's own, whichever is shorter."""
     state.robot_position[envs] = start.robot_position
     state.robot_goal[envs] = start.robot_goal
     state.robot_velocity[envs] = 0.0
@@ -163,11 +171,14 @@ def _load_robot(state: WorldState, envs: int | np.ndarray, start: EpisodeStart |
     state.robot_heading[envs] = start.robot_heading
     state.robot_visible[envs] = robot_visible
     state.time[envs] = 0.0
+    setting = np.inf if time_limit is None else time_limit
+    state.time_limit[envs] = setting if start.time_limit is None else np.minimum(setting, start.time_limit)
 
 
-def load_episode(state: WorldState, env: int, start: EpisodeStart, robot_visible: bool, time_step: float) -> None:
+def load_episode(state: WorldState, env: int, start: EpisodeStart, robot_visible: bool, time_step: float,
+                 time_limit: float | None) -> None:
     """Write one episode's initial state into env `env` of `state` (obstacles not rebuilt; tracks
-    resampled to `time_step`)."""
+    resampled to `time_step`; `time_limit` the setting's)."""
     n, w = start.num_humans, start.walls.shape[0]
     if n > state.max_humans:
         raise ValueError(f"episode has {n} humans but the state holds at most {state.max_humans}")
@@ -185,7 +196,7 @@ def load_episode(state: WorldState, env: int, start: EpisodeStart, robot_visible
     state.human_v_pref[env, :n] = start.human_v_pref
     state.human_group[env] = -1
     state.human_group[env, :n] = start.human_group
-    _load_robot(state, env, start, robot_visible)
+    _load_robot(state, env, start, robot_visible, time_limit)
     state.walls[env] = 0.0
     state.walls[env, :w] = start.walls
     state.wall_active[env] = False

@@ -29,13 +29,13 @@ class StepContext(NamedTuple):
     min_gap: np.ndarray  # (B,) smallest human_gap, +inf without humans
     group_gap: np.ndarray  # (B, G) the robot disc's gap to each group's space after the step (<0: inside), +inf unused
     elapsed: np.ndarray  # (B,) episode time after the step
-    time_limit: float | None  # None: no clock (e.g. a planner's lookahead)
+    time_limit: np.ndarray | None  # (B,) each row's limit, inf without one; None: no clock (a planner's lookahead)
 
 
 def step_context(time_step: float, robot_position: np.ndarray, robot_velocity: np.ndarray, robot_radius: np.ndarray,
                  robot_goal: np.ndarray, human_position: np.ndarray, human_velocity: np.ndarray,
                  human_radius: np.ndarray, human_active: np.ndarray, human_group: np.ndarray,
-                 elapsed: np.ndarray, time_limit: float | None) -> StepContext:
+                 elapsed: np.ndarray, time_limit: np.ndarray | None) -> StepContext:
     """The context of a step of straight motion; humans move at `human_velocity`, their velocity
     before the step (CrowdNav's collision check). Shapes as in `StepContext`."""
     b = robot_radius.shape[0]

@@ -40,21 +40,21 @@ class CrowdNavTermination:
     def __call__(self, ctx: StepContext) -> np.ndarray:
         """CrowdNav's outcome of each step: collision, success, timeout or running."""
         outcome = np.empty(ctx.min_gap.shape, dtype=np.int8)
-        timeout_at = np.inf if ctx.time_limit is None else ctx.time_limit - TIME_EPS
+        timeout_at = np.full(outcome.shape, np.inf) if ctx.time_limit is None else ctx.time_limit - TIME_EPS
         crowdnav_outcomes(ctx.min_gap, ctx.next_goal_distance, ctx.robot_radius, ctx.elapsed, timeout_at, outcome)
         return outcome
 
 
 @kernel
 def crowdnav_outcomes(min_gap, next_goal_distance, robot_radius, elapsed, timeout_at, outcome):
-    """CrowdNavTermination's rule, row by row into `outcome` (B,) int8 (one pass instead of a
+    """CrowdNavTermination's rule, row by row into `outcome` (B,) int8, `timeout_at` (B,) (one pass instead of a
     dozen NumPy calls, which bound a small batch's step)."""
     for b in range(outcome.shape[0]):
         if min_gap[b] < 0:
             outcome[b] = COLLISION
         elif next_goal_distance[b] < robot_radius[b]:
             outcome[b] = SUCCESS
-        elif elapsed[b] >= timeout_at:
+        elif elapsed[b] >= timeout_at[b]:
             outcome[b] = TIMEOUT
         else:
             outcome[b] = RUNNING

@@ -4,7 +4,8 @@
     - C_disc sum_i (d_disc - d_i) 1[d_coll <= d_i <= d_disc] - C_coll sum_i 1[d_i < d_coll]
 `smooth_avoid` (eq. 8): the discomfort term without its indicator, over every human:
     - C_avoid sum_i (d_disc - d_i).
-Both add - C_group sum_g 1[inside group g's space]. d_i is the gap between the robot's and human
+Both add - C_group sum_g 1[inside group g's space] and - C_time dt, a cost of every step's dt
+seconds (0 by default) that makes waiting and detours expensive. d_i is the gap between the robot's and human
 i's discs along the step (as the collision check measures it), d_goal the distance to the goal.
 """
 
@@ -30,6 +31,7 @@ class ShapedRewardConfig(ComponentConfig):
     c_group: float = Field(5.0, ge=0.0)  # per group whose space the robot's disc overlaps
     d_disc: float = Field(0.2, ge=0.0)  # metres: the discomfort distance
     d_coll: float = Field(0.0, ge=0.0)  # metres: gaps below this count as contact
+    c_time: float = Field(0.0, ge=0.0)  # per second the episode lasts
 
 
 class ProgressRewardConfig(ShapedRewardConfig):
@@ -47,7 +49,7 @@ class SmoothAvoidRewardConfig(ShapedRewardConfig):
 
 
 def common_terms(config: ShapedRewardConfig, ctx: StepContext, outcome: np.ndarray) -> dict[str, np.ndarray]:
-    """The progress, goal, collision and group terms (B,) every shaped reward pays."""
+    """The progress, goal, collision, group and time terms (B,) every shaped reward pays."""
     gap, active = ctx.human_gap, ctx.human_active
     groups = (ctx.group_gap < 0).sum(axis=1) if ctx.group_gap.shape[1] else np.zeros(outcome.shape)
     return {
@@ -55,6 +57,7 @@ def common_terms(config: ShapedRewardConfig, ctx: StepContext, outcome: np.ndarr
         "goal": config.c_goal * (outcome == SUCCESS),
         "collision": -config.c_coll * ((gap < config.d_coll) & active).sum(axis=1),
         "group": -config.c_group * groups,
+        "time": np.full(outcome.shape, -config.c_time * ctx.time_step),
     }
 
 

@@ -2,12 +2,14 @@
 
 A policy trained across densities meets every rung (an empty world included): each episode first
 draws its rung uniformly from the episode's generator, then the group crossing of that rung's
-humans, groups and circle. The state is padded to the largest rung (the other humans inactive),
+humans, groups and circle, with the rung's time limit (a small crowd's short crossing is not given
+a large one's time). The state is padded to the largest rung (the other humans inactive),
 so that one batch of envs mixes every size.
 """
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Literal
 
 import numpy as np
@@ -20,19 +22,26 @@ from crowdnav.sim.state import EpisodeStart, EpisodeStarts
 
 
 class Rung(BaseModel):
-    """One crowd size: humans, walking groups among them, the circle's radius in metres."""
+    """One crowd size: humans, walking groups among them, the circle's radius in metres, and the
+    episode's time limit in seconds (None: the setting's; the shorter of the two holds)."""
 
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
     num_humans: int = Field(ge=0)
     num_groups: int = Field(ge=0)
     circle_radius: PositiveFloat
+    time_limit: PositiveFloat | None = None
 
 
-# The crowd-size study's ladder (its circles grow with the crowd), with an empty world below it.
-STUDY_LADDER = (Rung(num_humans=0, num_groups=0, circle_radius=5.0), Rung(num_humans=5, num_groups=1, circle_radius=5.0),
-                Rung(num_humans=10, num_groups=3, circle_radius=5.0), Rung(num_humans=20, num_groups=6, circle_radius=7.0),
-                Rung(num_humans=30, num_groups=9, circle_radius=9.0), Rung(num_humans=50, num_groups=15, circle_radius=14.0))
+# The crowd-size study's ladder (its circles and time limits grow with the crowd, as in the presets
+# group_strict_5 ... group_strict_50), with an empty world below it.
+STUDY_LADDER = (
+    Rung(num_humans=0, num_groups=0, circle_radius=5.0, time_limit=30.0),
+    Rung(num_humans=5, num_groups=1, circle_radius=5.0, time_limit=30.0),
+    Rung(num_humans=10, num_groups=3, circle_radius=5.0, time_limit=30.0),
+    Rung(num_humans=20, num_groups=6, circle_radius=7.0, time_limit=40.0),
+    Rung(num_humans=30, num_groups=9, circle_radius=9.0, time_limit=50.0),
+    Rung(num_humans=50, num_groups=15, circle_radius=14.0, time_limit=70.0))
 
 
 class CrowdSizesConfig(CrowdConfig):
@@ -64,7 +73,9 @@ class CrowdSizes:
     def __init__(self, config: CrowdSizesConfig, robot: RobotConfig) -> None:
         crowd = {k: getattr(config, k) for k in ("human_radius", "human_v_pref", "randomize_attributes",
                                                  "spawn_clearance")}
-        self.rungs = [GroupCrossing(GroupCrossingConfig(**crowd, **rung.model_dump()), robot) for rung in config.rungs]
+        self.rungs = [GroupCrossing(GroupCrossingConfig(**crowd, **rung.model_dump(exclude={"time_limit"})), robot)
+                      for rung in config.rungs]
+        self.time_limits = np.array([np.inf if r.time_limit is None else r.time_limit for r in config.rungs])
         self.config, self.robot = config, robot
         self.max_humans = config.num_humans
 
@@ -73,7 +84,8 @@ class CrowdSizes:
 
     def sample(self, rng: np.random.Generator) -> EpisodeStart:
         """Initial state of one episode, its rung drawn first."""
-        return sample_episode(self.rungs[self._rung(rng)], rng)
+        index = self._rung(rng)
+        return replace(sample_episode(self.rungs[index], rng), time_limit=float(self.time_limits[index]))
 
     def sample_batch(self, rngs: list[np.random.Generator]) -> EpisodeStarts:
         """`sample_episode(self, rng)` for each generator, each rung's scenes in one kernel call,
@@ -97,7 +109,7 @@ class CrowdSizes:
             robot_position[rows], robot_goal[rows] = starts.robot_position, starts.robot_goal
         return EpisodeStarts(position, goal, radius, v_pref, robot_position=robot_position, robot_goal=robot_goal,
                              robot_radius=self.robot.radius, robot_v_pref=self.robot.v_pref, robot_heading=np.pi / 2,
-                             human_group=group, human_count=count)
+                             human_group=group, human_count=count, time_limit=self.time_limits[chosen])
 
     def new_goal(self, rng: np.random.Generator, position: np.ndarray) -> np.ndarray:
         """The antipode."""
