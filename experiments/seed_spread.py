@@ -21,12 +21,11 @@ from crowdnav.policies import LEARNED_POLICIES, make_policy
 from crowdnav.presets import load_preset
 from crowdnav.sim.metrics import episode_metrics
 from crowdnav.sim.splits import case_seed
+from crowdnav.sweeps.sweep import t_975
 from crowdnav.training.config import load_train_config
 from crowdnav.training.td_value import train
 
 METRICS = ("success_rate", "collision_rate", "time_to_goal", "discounted_return")
-# Student t 97.5% quantiles by degrees of freedom (two-sided 95% interval), from any t table.
-T_975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306, 9: 2.262}
 
 
 def test_results(policy: str, run: Path, episodes: int) -> dict[str, float]:
@@ -40,9 +39,9 @@ def test_results(policy: str, run: Path, episodes: int) -> dict[str, float]:
 
 def interval(values: list[float], rate: bool) -> str:
     mean = float(np.mean(values))
-    if not 2 <= len(values) <= 10:
+    if len(values) < 2:
         return f"{mean:.3f}"
-    half = T_975[len(values) - 1] * np.std(values, ddof=1) / np.sqrt(len(values))
+    half = t_975(len(values) - 1) * np.std(values, ddof=1) / np.sqrt(len(values))
     low, high = (max(0.0, mean - half), min(1.0, mean + half)) if rate else (mean - half, mean + half)
     return f"{mean:.3f} [{low:.3f}, {high:.3f}]"
 
