@@ -77,3 +77,23 @@ def test_predict_writes_each_test_sets_figures(tmp_path, capsys):
     (tmp_path / "biwi_eth.txt").write_text("0\t1\tx\t2\n")
     assert main(["predict", "--data", str(tmp_path)]) == 2
     assert "biwi_eth.txt:1: not a number" in capsys.readouterr().err
+
+
+def test_predict_scores_a_lookahead_predictor_on_a_presets_test_episodes(tmp_path, capsys):
+    import json
+
+    from crowdnav.cli.main import main
+
+    reports = {}
+    for predictor in ("constant_velocity", "learned"):
+        out = tmp_path / f"{predictor}.json"
+        assert main(["predict", "--predictor", predictor, "--preset", "group_relaxed", "--episodes", "20",
+                     "--out", str(out)]) == 0
+        reports[predictor] = json.loads(out.read_text())
+    cv, learned = (reports[p]["scenes"]["group_relaxed"] for p in ("constant_velocity", "learned"))
+    assert cv["windows"] == learned["windows"] > 0 and reports["learned"]["step_seconds"] == 0.25
+    assert learned["ade"] < 0.8 * cv["ade"]  # the shipped predictor was trained on such humans
+    assert main(["predict", "--predictor", "simulator", "--preset", "group_relaxed", "--episodes", "2"]) == 2
+    assert "reads the simulator's next step" in capsys.readouterr().err
+    assert main(["predict", "--preset", "crowdnav", "--data", str(tmp_path)]) == 2
+    assert "one of them" in capsys.readouterr().err

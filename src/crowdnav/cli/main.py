@@ -247,23 +247,38 @@ def cmd_report(args: argparse.Namespace) -> int:
 
 
 def cmd_predict(args: argparse.Namespace) -> int:
-    """`crowdnav predict`: ADE/FDE of a predictor on the five ETH/UCY test sets."""
+    """`crowdnav predict`: ADE/FDE of a predictor on the five ETH/UCY test sets, or on the humans of
+    a preset's test episodes."""
     from dataclasses import asdict
 
     from crowdnav.atomic_files import write_json_atomic
-    from crowdnav.evaluation.realism import OBSERVED, PREDICTED, test_sets
+    from crowdnav.evaluation.evaluate import split_seeds
+    from crowdnav.evaluation.realism import FRAME_STEP, OBSERVED, PREDICTED, rollout_realism, test_sets
+    from crowdnav.presets import load_preset, parse_override
 
+    if (args.data is None) == (args.preset is None):
+        return _fail("give --data DIR (the ETH/UCY split files) or --preset NAME (simulator episodes), one of them")
     try:
-        results = test_sets(args.predictor, args.data)
-    except ValueError as err:  # also a malformed or missing split file
+        if args.data is not None:
+            results, step = test_sets(args.predictor, args.data, args.predictor_model), FRAME_STEP
+        else:
+            setting = load_preset(args.preset, dict(parse_override(text) for text in args.set))
+            seeds = split_seeds(setting, "test", args.episodes)
+            results = {args.preset: rollout_realism(args.predictor, setting, seeds, args.predictor_model,
+                                                    progress=True)}
+            step = setting.time_step
+    except ValueError as err:  # also a malformed or missing split file, a bad preset or model file
         return _fail(str(err))
     scenes = {scene: {k: v for k, v in asdict(r).items() if k != "predictor"} for scene, r in results.items()}
-    report = {"predictor": args.predictor, "observed_steps": OBSERVED, "predicted_steps": PREDICTED,
-              "step_seconds": 0.4, "scenes": scenes,
+    report = {"predictor": args.predictor, "predictor_model": args.predictor_model, "observed_steps": OBSERVED,
+              "predicted_steps": PREDICTED, "step_seconds": step, "scenes": scenes,
               "mean": {k: sum(s[k] for s in scenes.values()) / len(scenes) for k in ("ade", "fde")}}
+    if args.preset is not None:
+        report |= {"preset": args.preset, "episodes": args.episodes, "robot": "orca"}
     for scene, s in scenes.items():
         print(f"{scene:<6} ADE {s['ade']:.3f} m  FDE {s['fde']:.3f} m  ({s['windows']} windows, {s['people']} people)")
-    print(f"mean   ADE {report['mean']['ade']:.3f} m  FDE {report['mean']['fde']:.3f} m")
+    if len(scenes) > 1:
+        print(f"mean   ADE {report['mean']['ade']:.3f} m  FDE {report['mean']['fde']:.3f} m")
     if args.out:
         write_json_atomic(args.out, report)
         print(f"wrote {args.out}")
@@ -418,11 +433,19 @@ def build_parsers() -> tuple[argparse.ArgumentParser, dict[str, argparse.Argumen
     rep.add_argument("--overwrite", action="store_true", help="replace a report already in --out")
     rep.set_defaults(func=cmd_report)
 
-    pred = command("predict", help="how well a predictor (or a human model) foresees real people: ADE/FDE on the "
-                   "five ETH/UCY test sets")
+    pred = command("predict", help="how well a predictor (or a human model) foresees people: ADE/FDE on the five "
+                   "ETH/UCY test sets, or on the humans of a preset's test episodes")
     pred.add_argument("--predictor", default="constant_velocity",
-                      help="constant_velocity, linear, or a human model's name (orca, social_force, ...)")
-    pred.add_argument("--data", required=True, help="folder of the trajectory-prediction split files (biwi_eth.txt, ...)")
+                      help="constant_velocity, linear, a lookahead predictor (learned) or a human model's name "
+                           "(orca, social_force, ...)")
+    pred.add_argument("--predictor-model", default=None, metavar="PATH",
+                      help="with --predictor learned: a predictor.pt or its training directory (default: the shipped one)")
+    pred.add_argument("--data", default=None, help="folder of the trajectory-prediction split files (biwi_eth.txt, ...)")
+    pred.add_argument("--preset", default=None,
+                      help="instead of --data: the humans of this preset's test episodes (the robot driven by ORCA), "
+                           "8 observed and 12 predicted steps of the preset's time step")
+    pred.add_argument("--episodes", type=int, default=100, help="with --preset: test episodes (default 100)")
+    pred.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="with --preset: override a field")
     pred.add_argument("--out", default=None, help="write the figures as JSON here")
     pred.set_defaults(func=cmd_predict)
 

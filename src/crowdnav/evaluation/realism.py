@@ -10,7 +10,13 @@ velocity of its last step. Predictors:
 - `linear`: the least-squares line through the 8 observed positions (Social GAN's Linear);
 - any human model of the simulator (`orca`, `social_force`, ...): each person heads along their
   last velocity at its speed (their goal 100 m ahead on that line, so that no one slows down for a
-  goal), stepped every `time_step` seconds with everyone else and no robot, radius `radius`.
+  goal), stepped every `time_step` seconds with everyone else and no robot, radius `radius`;
+- any lookahead predictor of the planners (`crowdnav.policies.transition`, e.g. `learned`): it
+  moves everyone present one frame at a time from their state at the 8th frame, as a planner's
+  lookahead steps once per decision, seeing the robot where the recording has one.
+
+Recordings on another grid (a simulator's rollouts, `frame_step` seconds apart) are windowed the
+same way: 8 observed and 12 predicted frames.
 
 Metrics over the scored people: ADE (mean distance to the truth over the 12 predicted steps) and
 FDE (at the 12th) in metres, and the share of them that come closer than `contact` (centre to
@@ -24,7 +30,11 @@ from pathlib import Path
 
 import numpy as np
 
+from crowdnav.envs.observation import HUMAN, ROBOT, ROBOT_FIELDS
+from crowdnav.policies.transition import PREDICTORS, TransitionModel, make_transition
+from crowdnav.sim.config import SimConfig
 from crowdnav.sim.humans import HUMAN_MODELS
+from crowdnav.sim.robot import RobotConfig
 from crowdnav.sim.state import empty_state
 
 OBSERVED, PREDICTED = 8, 12
@@ -79,18 +89,24 @@ def formula_prediction(predictor: str, observed: np.ndarray) -> np.ndarray:
     raise ValueError(f"unknown predictor {predictor!r}; choose one of {FORMULA_PREDICTORS} or a human model")
 
 
+def substeps_of(frame_step: float, time_step: float) -> int:
+    """How many steps of `time_step` seconds make one frame; refuses one that does not divide it."""
+    substeps = round(frame_step / time_step)
+    if substeps < 1 or abs(substeps * time_step - frame_step) > 1e-9:
+        raise ValueError(f"time_step={time_step} s must divide the recording's {frame_step} s")
+    return substeps
+
+
 def simulated_prediction(model_name: str, position: np.ndarray, samples: list[tuple[int, np.ndarray, np.ndarray]],
-                         time_step: float, radius: float) -> list[np.ndarray]:
+                         time_step: float, radius: float, frame_step: float = FRAME_STEP) -> list[np.ndarray]:
     """Each sample's walkers (W, 12, 2) moved by the human model `model_name`, all samples at once."""
-    substeps = round(FRAME_STEP / time_step)
-    if substeps < 1 or abs(substeps * time_step - FRAME_STEP) > 1e-9:
-        raise ValueError(f"time_step={time_step} s must divide the recording's {FRAME_STEP} s")
+    substeps = substeps_of(frame_step, time_step)
     model = HUMAN_MODELS.build(HUMAN_MODELS.parse(model_name))
     n = max(len(w) for _, _, w in samples)
     state = empty_state(len(samples), n, 0)
     for e, (k0, _, walking) in enumerate(samples):
         last, before = position[k0 + OBSERVED - 1, walking], position[k0 + OBSERVED - 2, walking]
-        velocity = (last - before) / FRAME_STEP
+        velocity = (last - before) / frame_step
         speed = np.hypot(velocity[:, 0], velocity[:, 1])
         heading = velocity / np.maximum(speed, 1e-9)[:, None]
         m = len(walking)
@@ -112,6 +128,54 @@ def simulated_prediction(model_name: str, position: np.ndarray, samples: list[tu
     return [walked[e, :len(w)] for e, (_, _, w) in enumerate(samples)]
 
 
+def transition_prediction(transition: TransitionModel, position: np.ndarray,
+                          samples: list[tuple[int, np.ndarray, np.ndarray]], radius: float, frame_step: float,
+                          group: np.ndarray | None = None, robot: np.ndarray | None = None) -> list[np.ndarray]:
+    """Each sample's walkers (W, 12, 2) moved by a lookahead predictor one frame at a time, all
+    samples at once; the robot (K, 2) where the recording has one (it keeps its last velocity),
+    else far away."""
+    n = max(len(w) for _, _, w in samples)
+    e = len(samples)
+    humans, mask = np.zeros((e, n, 5)), np.zeros((e, n), dtype=np.int8)
+    groups = np.full((e, n), -1, dtype=np.int64)
+    robots = np.zeros((e, len(ROBOT_FIELDS)))
+    robots[:, ROBOT.position] = 1e6
+    robots[:, ROBOT.radius], robots[:, ROBOT.v_pref] = 0.3, 1.0
+    for row, (k0, _, walking) in enumerate(samples):
+        last, before = position[k0 + OBSERVED - 1, walking], position[k0 + OBSERVED - 2, walking]
+        m = len(walking)
+        humans[row, :m, HUMAN.position], humans[row, :m, HUMAN.velocity] = last, (last - before) / frame_step
+        humans[row, :m, HUMAN.radius], mask[row, :m] = radius, 1
+        if group is not None:
+            groups[row, :m] = group[walking]
+        if robot is not None:
+            robots[row, ROBOT.position] = robot[k0 + OBSERVED - 1]
+            robots[row, ROBOT.velocity] = (robot[k0 + OBSERVED - 1] - robot[k0 + OBSERVED - 2]) / frame_step
+    robots[:, ROBOT.goal] = robots[:, ROBOT.position]
+    obs: dict[str, np.ndarray] = {"robot": robots, "humans": humans, "human_mask": mask, "human_group": groups}
+    frames = []
+    for _ in range(PREDICTED):
+        obs["humans"] = transition.next_humans(obs, frame_step)
+        obs["robot"][:, ROBOT.position] += obs["robot"][:, ROBOT.velocity] * frame_step
+        frames.append(obs["humans"][..., HUMAN.position].copy())
+    walked = np.stack(frames, axis=2)  # (E, N, 12, 2)
+    return [walked[row, :len(w)] for row, (_, _, w) in enumerate(samples)]
+
+
+def predictor_for(name: str, model: str | None = None, robot_visible: bool = False) -> TransitionModel | None:
+    """The lookahead predictor `name` names (None for a formula or a human model); refuses one
+    that needs the simulator's future, which a recording does not have."""
+    if name in FORMULA_PREDICTORS or name not in PREDICTORS.names():
+        if model is not None:
+            raise ValueError(f"a model file applies to a learned predictor, not to {name!r}")
+        return None
+    section = {"type": name, **({"model": model} if model is not None else {})}
+    transition = make_transition(section, SimConfig(robot=RobotConfig(visible=robot_visible)))
+    if transition.privileged:
+        raise ValueError(f"predictor {name!r} reads the simulator's next step, which a recorded episode does not hold")
+    return transition
+
+
 def false_contact_people(predicted: np.ndarray, truth: np.ndarray, contact: float) -> int:
     """Scored people (P, 12, 2) in a predicted contact with another that the truth does not have."""
     def closest(tracks: np.ndarray) -> np.ndarray:
@@ -124,22 +188,29 @@ def false_contact_people(predicted: np.ndarray, truth: np.ndarray, contact: floa
 
 
 def check_predictor(predictor: str) -> None:
-    """Refuse a name that is neither a formula predictor nor a registered human model."""
-    if predictor not in FORMULA_PREDICTORS and predictor not in HUMAN_MODELS.names():
-        raise ValueError(f"unknown predictor {predictor!r}; choose one of {FORMULA_PREDICTORS} or a human model "
-                         f"{HUMAN_MODELS.names()}")
+    """Refuse a name that is neither a formula predictor, a lookahead predictor nor a human model."""
+    if predictor not in {*FORMULA_PREDICTORS, *PREDICTORS.names(), *HUMAN_MODELS.names()}:
+        raise ValueError(f"unknown predictor {predictor!r}; choose one of {FORMULA_PREDICTORS}, a lookahead "
+                         f"predictor {PREDICTORS.names()} or a human model {HUMAN_MODELS.names()}")
 
 
 def realism(predictor: str, position: np.ndarray, time_step: float = 0.1, radius: float = 0.3,
-            contact: float = 0.2, stride: int = 1) -> Realism:
-    """`predictor` (a formula or a human model's name) on every window of `position` (K, P, 2), a
-    recording on its 0.4 s grid (`crowdnav.data.ethucy`), NaN where a person is absent."""
+            contact: float = 0.2, stride: int = 1, frame_step: float = FRAME_STEP, model: str | None = None,
+            group: np.ndarray | None = None, robot: np.ndarray | None = None) -> Realism:
+    """`predictor` (a formula's, a lookahead predictor's or a human model's name; `model`: a learned
+    predictor's file) on every window of `position` (K, P, 2), a recording on its grid of
+    `frame_step` seconds (`crowdnav.data.ethucy`: 0.4 s), NaN where a person is absent; `group`
+    (P,) the people's groups and `robot` (K, 2) a robot's positions, where there are (the learned
+    predictor reads them)."""
     check_predictor(predictor)
+    transition = predictor_for(predictor, model, robot_visible=robot is not None)
     samples = windows(position, stride)
     if not samples:
         raise ValueError(f"the recording has no window of {OBSERVED + PREDICTED} frames with anyone in all of them")
-    if predictor not in FORMULA_PREDICTORS:
-        walked = simulated_prediction(predictor, position, samples, time_step, radius)
+    if transition is not None:
+        walked = transition_prediction(transition, position, samples, radius, frame_step, group, robot)
+    elif predictor not in FORMULA_PREDICTORS:
+        walked = simulated_prediction(predictor, position, samples, time_step, radius, frame_step)
     errors, finals, false, people = [], [], 0, 0
     for e, (k0, scored, walking) in enumerate(samples):
         truth = position[k0 + OBSERVED:k0 + OBSERVED + PREDICTED, scored].transpose(1, 0, 2)  # (P, 12, 2)
@@ -156,20 +227,53 @@ def realism(predictor: str, position: np.ndarray, time_step: float = 0.1, radius
                    false / people, people, len(samples))
 
 
-def test_sets(predictor: str, data: str | Path) -> dict[str, Realism]:
+def pooled(predictor: str, parts: list[Realism]) -> Realism:
+    """Several recordings' results as one, weighted by their scored people."""
+    people = sum(r.people for r in parts)
+
+    def mean(field: str) -> float:
+        return sum(getattr(r, field) * r.people for r in parts) / people
+
+    return Realism(predictor, mean("ade"), mean("fde"), mean("false_contacts"), people, sum(r.windows for r in parts))
+
+
+def test_sets(predictor: str, data: str | Path, model: str | None = None) -> dict[str, Realism]:
     """`realism` of `predictor` on each of TEST_SETS, read from the split files in `data` (UNIV's
     two recordings pooled, weighted by their scored people)."""
     from crowdnav.data.ethucy import read_split_file
 
     check_predictor(predictor)
-    out = {}
-    for scene, files in TEST_SETS.items():
-        parts = [realism(predictor, read_split_file(Path(data) / f"{name}.txt")[0]) for name in files]
-        people = sum(r.people for r in parts)
+    predictor_for(predictor, model)  # (a bad name or model file fails before any file is read)
+    return {scene: pooled(predictor, [realism(predictor, read_split_file(Path(data) / f"{name}.txt")[0], model=model)
+                                      for name in files])
+            for scene, files in TEST_SETS.items()}
 
-        def pooled(field: str) -> float:
-            return sum(getattr(r, field) * r.people for r in parts) / people
 
-        out[scene] = Realism(predictor, pooled("ade"), pooled("fde"), pooled("false_contacts"), people,
-                             sum(r.windows for r in parts))
-    return out
+ROLLOUT_ROBOT = "orca"  # who drives the robot in the simulator rollouts a predictor is scored on
+
+
+def rollout_realism(predictor: str, setting: SimConfig, seeds: list[int], model: str | None = None,
+                    progress: bool = False) -> Realism:
+    """`realism` of `predictor` on the humans of simulator episodes (one per seed, the robot
+    driven by ORCA), windowed on the setting's own step: 8 observed and 12 predicted steps, the
+    predictor stepping once per step, seeing the walking groups and the robot as the humans do."""
+    from crowdnav.envs.rollout import run_episodes
+    from crowdnav.policies import make_policy
+
+    check_predictor(predictor)
+    predictor_for(predictor, model)
+    robot = make_policy(ROLLOUT_ROBOT, setting)
+    records = run_episodes(setting, lambda: robot, seeds, progress=progress)
+    parts = []
+    for record in records:
+        position = record.human_position.copy()
+        if record.human_present is not None:
+            position[~record.human_present] = np.nan
+        if position.shape[0] < OBSERVED + PREDICTED:
+            continue  # (an episode shorter than one window)
+        parts.append(realism(predictor, position, time_step=setting.time_step, frame_step=setting.time_step,
+                             radius=float(np.mean(record.human_radius)), model=model, group=record.human_group,
+                             robot=record.robot_position if setting.robot.visible else None))
+    if not parts:
+        raise ValueError(f"no episode lasted the {OBSERVED + PREDICTED} steps of one window")
+    return pooled(predictor, parts)
