@@ -297,3 +297,23 @@ def test_import_crowdnav_registers_the_ids_without_loading_the_envs():
             "env = gym.make('crowdnav/CrowdNav-v0'); print(loaded, env.unwrapped.config.scenario.num_humans)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
     assert out == ["False", "5"]
+
+
+def test_a_snapshot_restores_the_episodes_in_flight_and_an_incomplete_one_is_refused():
+    from crowdnav.presets import load_preset
+
+    rungs = [{"num_humans": 5, "num_groups": 1, "circle_radius": 5.0, "time_limit": 2.0},
+             {"num_humans": 10, "num_groups": 3, "circle_radius": 5.0, "time_limit": 4.0}]
+    env = CrowdNavVectorEnv(4, config=load_preset("group_strict_ladder", {"scenario.rungs": rungs}))
+    env.reset(seed=3)
+    actions = np.array([0, 20, 40, 60])  # four lattice actions
+    for _ in range(5):
+        env.step(actions)
+    saved = env.snapshot()
+    later = [env.step(actions)[0]["robot"].copy() for _ in range(30)]
+    env.restore(saved)
+    again = [env.step(actions)[0]["robot"].copy() for _ in range(30)]
+    np.testing.assert_array_equal(np.stack(later), np.stack(again))  # the episodes end when they ended
+    del saved["world"]["time_limit"]
+    with pytest.raises(ValueError, match="lacks the world's time_limit"):
+        env.restore(saved)

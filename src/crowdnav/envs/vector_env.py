@@ -150,6 +150,9 @@ class CrowdNavVectorEnv(gym.vector.VectorEnv):
     def restore(self, snapshot: dict[str, Any]) -> None:
         """Put the env back where `snapshot` was taken (same setting and number of envs)."""
         s = self.sim.state
+        missing = {f.name for f in fields(s) if f.name != "obstacles"} - set(snapshot["world"])
+        if missing:
+            raise ValueError(f"the snapshot lacks the world's {', '.join(sorted(missing))} (made by another version)")
         for name, value in snapshot["world"].items():
             current = getattr(s, name)
             if current.shape != np.shape(value):
