@@ -1,5 +1,5 @@
-"""Steady-state cost of an env-step, autoresets included: CrowdNavVectorEnv with the batched
-reset kernel against the per-env Python scenario path, in one run, and the single CrowdNavEnv.
+"""Steady-state cost of an env-step, autoresets included: CrowdNavVectorEnv resetting its ended
+envs together (one kernel call) against one env at a time, in one run, and the single CrowdNavEnv.
 
 After a warm-up long enough for the episodes to end at scattered steps, the steps are timed in
 chunks; the table gives min / median / max over the chunks (µs per env-step) and the ratio of
@@ -25,6 +25,7 @@ import numpy as np
 from common import host_speed, machine, spread
 from crowdnav.envs import CrowdNavEnv, CrowdNavVectorEnv
 from crowdnav.sim.env_threads import default_threads
+from crowdnav.sim.scenarios.base import sample_episode
 
 # The crowd-size study's largest group crowd (experiments/study/scaling.yaml).
 STUDY_50 = {"scenario.num_humans": 50, "scenario.num_groups": 15, "scenario.circle_radius": 14.0, "time_limit": 70.0}
@@ -47,11 +48,24 @@ def chunk_times(step, steps_per_chunk: int, chunks: int, env_steps_per_step: int
     return times
 
 
+class OneAtATime:
+    """A scenario's episodes, one `sample_episode` per env (it hides `sample_batch` from the simulator)."""
+
+    def __init__(self, scenario) -> None:
+        self.scenario, self.max_humans, self.max_walls = scenario, scenario.max_humans, scenario.max_walls
+
+    def sample(self, rng):
+        return sample_episode(self.scenario, rng)
+
+    def new_goal(self, rng, position):
+        return self.scenario.new_goal(rng, position)
+
+
 def vector_env(humans: str, envs: int, batched: bool, warmup: int, chunks: int, threads: int) -> list[float]:
     preset, overrides = SETTINGS[humans]
     vec = CrowdNavVectorEnv(num_envs=envs, preset=preset, overrides=overrides, threads=threads)
     if not batched:
-        vec.sim.scenario.sample_batch = None  # the per-env Python path (sample_episode) instead
+        vec.sim.scenario = OneAtATime(vec.sim.scenario)
     vec.reset(seed=0)
     rng = np.random.default_rng(0)
     step = lambda: vec.step(rng.integers(0, 81, envs))  # noqa: E731
@@ -86,15 +100,15 @@ def main() -> None:
     args = parser.parse_args()
     print(f"{machine()}, load average {os.getloadavg()[0]:.2f}, {host_speed()} before the runs; "
           f"VectorEnv threads={args.threads}")
-    print("| env | humans | envs | reset path | µs per env-step (min / median / max) | per-env path / batched |")
+    print("| env | humans | envs | resets | µs per env-step (min / median / max) | one at a time / batched |")
     print("|---|---|---|---|---|---|")
     for humans in args.settings:
         batched = vector_env(humans, args.envs, True, 200, args.chunks, args.threads)
-        python = vector_env(humans, args.envs, False, 200, args.chunks, args.threads)
-        ratio = statistics.median(python) / statistics.median(batched)
-        print(f"| VectorEnv | {humans} | {args.envs} | batched kernel | {spread(batched)} | {ratio:.2f} |")
-        print(f"| VectorEnv | {humans} | {args.envs} | per env (Python) | {spread(python)} | |", flush=True)
-    print(f"| Env | 5 | 1 | batched kernel | {spread(single_env('5', 500, args.chunks))} | |")
+        one_at_a_time = vector_env(humans, args.envs, False, 200, args.chunks, args.threads)
+        ratio = statistics.median(one_at_a_time) / statistics.median(batched)
+        print(f"| VectorEnv | {humans} | {args.envs} | batched | {spread(batched)} | {ratio:.2f} |")
+        print(f"| VectorEnv | {humans} | {args.envs} | one env at a time | {spread(one_at_a_time)} | |", flush=True)
+    print(f"| Env | 5 | 1 | batched | {spread(single_env('5', 500, args.chunks))} | |")
 
 
 if __name__ == "__main__":

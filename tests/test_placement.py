@@ -1,5 +1,6 @@
-"""Scene placement: CrowdNav's rejection rule, drawn in blocks with the same numbers, scenes
-redrawn instead of failing, and a clear error for crowds that cannot fit."""
+"""Scene placement: CrowdNav's rejection rule against its loop written out, scenes redrawn
+instead of failing, batched resets that draw each env's own episode, and a clear error for
+crowds that cannot fit."""
 
 from __future__ import annotations
 
@@ -8,39 +9,54 @@ import pytest
 
 from crowdnav.presets import load_preset
 from crowdnav.sim.scenarios import make_scenario
-from crowdnav.sim.scenarios.base import Placement, PlacementError, rejection_sample, sample_episode
-from crowdnav.sim.scenarios.circle_crossing import place_circle_crosser
+from crowdnav.sim.scenarios.base import MAX_ATTEMPTS, RESTART_BUDGET, PlacementError, sample_episode
 from crowdnav.sim.splits import case_seed
 
 
-def one_try_at_a_time(rng, placement, radius, v_pref, circle_radius):
-    """CrowdNav's loop as it reads: angle, then noise, until the start is free."""
-    def draw():
-        angle = rng.random() * 2 * np.pi
-        noise = (rng.random(2) - 0.5) * v_pref
-        return circle_radius * np.array([np.cos(angle), np.sin(angle)]) + noise
+def crowdnav_circle_crossing(rng, humans, circle_radius=4.0, clearance=0.2, randomize=False):
+    """CrowdNav's circle crossing as its loop reads (attributes, then angle and noise until the
+    start is free), with crowdnav's rule for a human that finds no start in MAX_ATTEMPTS tries:
+    the scene is drawn again from the same generator, the redraws limited to RESTART_BUDGET tries."""
+    restarted, budget = False, RESTART_BUDGET
+    while True:
+        agents = [((0.0, -circle_radius), (0.0, circle_radius), 0.3)]
+        v_prefs = []
+        for _ in range(humans):
+            v_pref, radius = (rng.uniform(0.5, 1.5), rng.uniform(0.3, 0.5)) if randomize else (1.0, 0.3)
+            for _ in range(MAX_ATTEMPTS):
+                if restarted:
+                    if budget <= 0:
+                        raise PlacementError("out of budget")
+                    budget -= 1
+                angle = rng.random() * 2 * np.pi
+                x = circle_radius * np.cos(angle) + (rng.random() - 0.5) * v_pref
+                y = circle_radius * np.sin(angle) + (rng.random() - 0.5) * v_pref
+                if all(np.hypot(x - s[0], y - s[1]) >= radius + r + clearance and
+                       np.hypot(x - g[0], y - g[1]) >= radius + r + clearance for s, g, r in agents):
+                    agents.append(((x, y), (-x, -y), radius))
+                    v_prefs.append(v_pref)
+                    break
+            else:
+                break
+        else:
+            return np.array([a[0] for a in agents[1:]]), np.array([a[2] for a in agents[1:]]), np.array(v_prefs)
+        restarted = True
 
-    position = rejection_sample(draw, lambda p: placement.start_is_free(p, radius), "a circle crosser")
-    placement.add(position, -position, radius)
 
-
-@pytest.mark.parametrize("humans", [5, 20])
-def test_block_sampling_draws_the_episodes_of_one_try_at_a_time(humans):
-    for seed in range(40):
-        placements, rngs = [], []
-        for place in (place_circle_crosser, one_try_at_a_time):
-            rng = np.random.default_rng(seed)
-            placement = Placement(np.array([0.0, -4.0]), np.array([0.0, 4.0]), 0.3, 0.2)
-            try:
-                for _ in range(humans):
-                    place(rng, placement, 0.3, 1.0, 4.0)
-            except PlacementError:  # both fail alike: a human with no free start in 10000 tries
-                pass
-            placements.append(placement.humans())
-            rngs.append(rng.random(3))  # the generator is left where the loop leaves it
-        for a, b in zip(*placements):
-            np.testing.assert_array_equal(a, b)
-        np.testing.assert_array_equal(*rngs)
+@pytest.mark.parametrize(("humans", "randomize"), [(5, False), (5, True), (12, True), (20, False)])
+def test_the_circle_crossing_kernel_draws_crowdnavs_episodes(humans, randomize):
+    """The scenario's scenes against CrowdNav's loop written out in Python: the same starts and
+    attributes from the same generator (20 humans on the 4 m circle redraw some scenes)."""
+    config = load_preset("crowdnav", {"scenario.num_humans": humans, "scenario.randomize_attributes": randomize})
+    scenario = make_scenario(config.scenario, config.robot)
+    for k in range(200):
+        seed = case_seed(config.splits, "test", k)
+        start = sample_episode(scenario, np.random.default_rng(seed))
+        position, radius, v_pref = crowdnav_circle_crossing(np.random.default_rng(seed), humans, randomize=randomize)
+        np.testing.assert_array_equal(start.human_position, position)
+        np.testing.assert_array_equal(start.human_radius, radius)
+        np.testing.assert_array_equal(start.human_v_pref, v_pref)
+        np.testing.assert_array_equal(start.human_goal, -start.human_position)
 
 
 @pytest.mark.parametrize(("humans", "circle_radius"), [(20, 4.0), (50, 12.0)])
@@ -66,38 +82,20 @@ def test_a_crowd_that_cannot_fit_gets_a_clear_error(humans, circle_radius):
     config = load_preset("crowdnav", {"scenario.num_humans": humans, "scenario.circle_radius": circle_radius})
     scenario = make_scenario(config.scenario, config.robot)
     with pytest.raises(PlacementError, match="too crowded for its size .*fewer humans or a larger scenario"):
-        scenario.sample_batch([np.random.default_rng(0)])  # the simulator's path: 0.3 s for 1000 humans
-    if humans <= 60:  # the Python scenario path, slower in huge crowds
-        with pytest.raises(PlacementError, match="too crowded"):
-            sample_episode(scenario, np.random.default_rng(0))
+        sample_episode(scenario, np.random.default_rng(0))  # 0.3 s for 1000 humans
     assert issubclass(PlacementError, ValueError)  # the CLI's usage errors
 
 
-@pytest.mark.parametrize(("humans", "randomize"), [(5, False), (5, True), (20, False), (12, True)])
-def test_the_batched_kernel_draws_the_episodes_of_the_python_scenario(humans, randomize):
-    """CircleCrossing.sample_batch (numba, the simulator's path) against sample_episode on
-    CircleCrossing.sample, the reference: same scenes, generators left in the same state."""
-    config = load_preset("crowdnav", {"scenario.num_humans": humans, "scenario.randomize_attributes": randomize})
-    scenario = make_scenario(config.scenario, config.robot)
-    assert_batch_draws_the_python_episodes(scenario, config, ("human_position", "human_goal", "human_radius",
-                                                              "human_v_pref"))
-
-
-@pytest.mark.parametrize(("humans", "randomize", "square_width"), [(5, False, 10.0), (5, True, 10.0), (12, True, 6.0),
-                                                                 (12, False, 4.5)])
-def test_the_batched_square_kernel_draws_the_episodes_of_the_python_scenario(humans, randomize, square_width):
-    """SquareCrossing.sample_batch (numba) against sample_episode on SquareCrossing.sample: the same
-    starts, goals and attributes, generators left in the same state; the densest setting also
-    redraws scenes whose first draw could not place everyone."""
-    config = load_preset("square_crossing", {"scenario.num_humans": humans, "scenario.randomize_attributes": randomize,
-                                             "scenario.square_width": square_width})
-    scenario = make_scenario(config.scenario, config.robot)
-    draws = []
-    sample = scenario.sample
-    scenario.sample = lambda rng: draws.append(rng) or sample(rng)  # counts sample_episode's draws of a scene
-    assert_batch_draws_the_python_episodes(scenario, config, ("human_position", "human_goal", "human_radius",
-                                                              "human_v_pref"))
-    assert (len(draws) > 300) == (square_width == 4.5)  # 300 test seeds; redraws only in the densest setting
+@pytest.mark.parametrize(("preset", "overrides"), [
+    ("crowdnav", {"scenario.num_humans": 20}), ("square_crossing", {"scenario.num_humans": 12,
+                                                                     "scenario.square_width": 4.5}),
+    ("mixed", {"scenario.num_humans": 15, "scenario.randomize_attributes": True})])
+def test_scenes_drawn_together_are_the_scenes_drawn_one_at_a_time(preset, overrides):
+    """A batched reset (the simulator's) draws each env's episode as one reset of that env would:
+    the same scenes and generators left in the same state, dense settings' redraws included."""
+    config = load_preset(preset, overrides)
+    assert_batch_draws_each_episode(make_scenario(config.scenario, config.robot), config,
+                                    ("human_position", "human_goal", "human_radius", "human_v_pref"))
 
 
 def test_a_square_crowd_that_cannot_fit_gets_a_clear_error_and_keeps_its_generator():
@@ -112,32 +110,33 @@ def test_a_square_crowd_that_cannot_fit_gets_a_clear_error_and_keeps_its_generat
         sample_episode(scenario, np.random.default_rng(0))
 
 
-def assert_batch_draws_the_python_episodes(scenario, config, fields: tuple[str, ...]):
-    """`scenario.sample_batch` of 300 test seeds' generators against `sample_episode` of each: the
-    same `fields` and robot start, and generators left in exactly the same state."""
+def assert_batch_draws_each_episode(scenario, config, fields: tuple[str, ...]):
+    """The simulator's reset of 300 test seeds at once (`sample_batch` where the scenario has one)
+    against `sample_episode` of each seed alone: the same `fields` and robot start, and generators
+    left in exactly the same state."""
+    from crowdnav.sim.simulator import CrowdSimulator
+
     seeds = [case_seed(config.splits, "test", k) for k in range(300)]
-    rngs = [np.random.default_rng(s) for s in seeds]
-    batch = scenario.sample_batch(rngs)
+    sim = CrowdSimulator(config, num_envs=len(seeds))
+    sim.reset(seeds)
     for k, seed in enumerate(seeds):
         rng = np.random.default_rng(seed)
         start = sample_episode(scenario, rng)
+        n = start.num_humans
         for name in fields:
-            np.testing.assert_array_equal(getattr(batch, name)[k], getattr(start, name), err_msg=name)
-        np.testing.assert_array_equal(batch.robot_position, start.robot_position)
-        assert rngs[k].bit_generator.state == rng.bit_generator.state
-    return batch
-
+            np.testing.assert_array_equal(getattr(sim.state, name)[k, :n], getattr(start, name), err_msg=name)
+        np.testing.assert_array_equal(sim.state.robot_position[k], start.robot_position)
+        assert sim.rngs[k].bit_generator.state == rng.bit_generator.state
 
 
 @pytest.mark.parametrize(("humans", "groups", "circle_radius", "randomize"),
                          [(10, 3, 5.0, False), (10, 3, 5.0, True), (50, 15, 14.0, False), (4, 2, 3.0, True),
                           (6, 0, 4.0, False)])
-def test_the_batched_group_kernel_draws_the_episodes_of_the_python_scenario(monkeypatch, humans, groups, circle_radius,
-                                                                           randomize):
-    """GroupCrossing.sample_batch (numba where the first draw places everyone, Python where it
-    redraws) against sample_episode on GroupCrossing.sample: the same scenes, groups included, and
-    generators left in exactly the same state (also the buffered 32-bit half of the group sizes'
-    draws, which the Python path's block sampling empties)."""
+def test_group_scenes_drawn_together_are_the_scenes_drawn_one_at_a_time(monkeypatch, humans, groups, circle_radius,
+                                                                      randomize):
+    """GroupCrossing's scenes, groups included, drawn for 300 envs at once as for each alone, and
+    the generators left in exactly the same state (also the buffered 32-bit half of the group
+    sizes' draws, which a lone walker's long search empties); the settings redraw some scenes."""
     import crowdnav.sim.scenarios.group_crossing as group_crossing
     from crowdnav.sim import pcg64
 
@@ -145,20 +144,11 @@ def test_the_batched_group_kernel_draws_the_episodes_of_the_python_scenario(monk
                                           "scenario.circle_radius": circle_radius,
                                           "scenario.randomize_attributes": randomize})
     scenario = make_scenario(config.scenario, config.robot)
-    paths = {"python": 0, "emptied": 0}
-
-    def counted_episode(*args):
-        paths["python"] += 1
-        return sample_episode(*args)
-
-    def counted_write(rng, words, empty_buffer=False):
-        paths["emptied"] += empty_buffer
-        pcg64.write_state(rng, words, empty_buffer)
-
-    monkeypatch.setattr(group_crossing, "sample_episode", counted_episode)
-    monkeypatch.setattr(group_crossing, "write_state", counted_write)
-    batch = assert_batch_draws_the_python_episodes(scenario, config, ("human_position", "human_goal", "human_radius",
-                                                                      "human_v_pref", "human_group"))
-    if (humans, randomize) == (10, True):  # both other paths ran
-        assert paths["python"] > 0 and paths["emptied"] > 0
-    assert paths["python"] < len(batch.human_group) and (batch.human_group >= 0).sum() >= 2 * groups
+    emptied = []
+    monkeypatch.setattr(group_crossing, "write_state",
+                        lambda rng, words, empty_buffer=False: emptied.append(empty_buffer) or
+                        pcg64.write_state(rng, words, empty_buffer))
+    assert_batch_draws_each_episode(scenario, config, ("human_position", "human_goal", "human_radius",
+                                                       "human_v_pref", "human_group"))
+    if (humans, randomize) == (10, True):
+        assert any(emptied) and len(emptied) > 600  # (300 + 300 scenes, and redraws of some)

@@ -1,4 +1,6 @@
-"""The Scenario protocol and the sampling helpers that CrowdNav's generators share."""
+"""The Scenario protocol, the redraw rule of a scene that cannot be placed, and the Python side of
+placement for scenarios drawn in Python (`Placement`; its rules are those of
+`crowdnav.sim.scenarios.scene_kernel`, which the batched kernels use)."""
 
 from __future__ import annotations
 
@@ -9,10 +11,19 @@ from typing import Protocol, TypeVar
 import numpy as np
 from pydantic import Field, PositiveFloat
 
+from crowdnav.sim.pcg64 import read_state, write_state
 from crowdnav.sim.registry import ComponentConfig, Registry
 from crowdnav.sim.robot import RobotConfig
-from crowdnav.sim.scenarios.scene_kernel import CrowdDraw
-from crowdnav.sim.state import EpisodeStart
+from crowdnav.sim.scenarios.scene_kernel import (
+    SINGLE_TRIES,
+    CrowdDraw,
+    Placed,
+    attributes,
+    empty_placed,
+    put,
+    start_is_free,
+)
+from crowdnav.sim.state import EpisodeStart, EpisodeStarts
 
 
 class CrowdConfig(ComponentConfig):
@@ -28,8 +39,9 @@ class CrowdConfig(ComponentConfig):
 class Scenario(Protocol):
     """Draws episodes from a seeded generator.
 
-    A scenario may also offer `sample_batch(rngs) -> EpisodeStarts`, the episodes of
-    `sample_episode(self, rng)` for many generators at once; the simulator then uses it for resets.
+    A scenario may also offer `sample_batch(rngs) -> EpisodeStarts`, the episodes of many
+    generators at once (scenes redrawn where they must be); the simulator then uses it for resets,
+    and `sample_episode` for one episode.
     One whose episodes depend on the split (a recording cut into disjoint stretches of time)
     offers `sample_in_split(rng, split)` instead, which the simulator calls with the split of each
     episode's seed. One whose humans walk recorded tracks has `track_duration`, the seconds of
@@ -76,18 +88,22 @@ _budget: ContextVar[_Budget | None] = ContextVar("placement_budget", default=Non
 
 
 def sample_episode(scenario: Scenario, rng: np.random.Generator, split: str = "train") -> EpisodeStart:
-    """`scenario.sample(rng)` (or `sample_in_split(rng, split)` where it has one), drawn again (from the same generator, so still one episode per seed)
-    when one agent cannot be placed; a crowd that does not fit fails once the redraws have spent
-    RESTART_BUDGET tries.
+    """`scenario.sample(rng)` (or `sample_in_split(rng, split)` where it has one), drawn again
+    (from the same generator, so still one episode per seed) when one agent cannot be placed; a
+    crowd that does not fit fails once the redraws have spent RESTART_BUDGET tries. A scenario
+    with `sample_batch` draws (and redraws) its scene there, as a batch of one.
 
     CrowdNav retries a human forever; restarting the scene instead never leaves a seed without an
     episode where CrowdNav's rule can place one, and scenes that place at the first go draw the
     same numbers as before.
     """
+    in_split = getattr(scenario, "sample_in_split", None)
+    batched = getattr(scenario, "sample_batch", None)
+    if batched is not None and in_split is None:
+        return one_episode(batched([rng]))
     budget = _Budget()
     token = _budget.set(budget)
     try:
-        in_split = getattr(scenario, "sample_in_split", None)
         while True:
             try:
                 return in_split(rng, split) if in_split is not None else scenario.sample(rng)
@@ -125,62 +141,12 @@ def _crowded(what: str, budget: _Budget | None) -> PlacementError:
     return crowded_error(what, budget is not None and budget.restarted)
 
 
-SINGLE_TRIES = 8  # `rejection_sample_blocks` tries one at a time first (sparse scenes need few),
-FIRST_BLOCK, LAST_BLOCK = 8, 256  # then draws blocks of doubling size
-
-
-def rejection_sample_blocks(rng: np.random.Generator, width: int, screen: Callable[[np.ndarray], np.ndarray],
-                            build: Callable[[np.ndarray], T], accept: Callable[[T], bool], what: str) -> T:
-    """`rejection_sample` of `build(rng.random(width))`: after SINGLE_TRIES tries one at a time,
-    blocks of tries (8, 16, ... 256) are drawn and screened at once.
-
-    `screen` maps the draws (K, width) to the tries (K,) that may pass; each one that does is built
-    and checked with `accept` like a single try, and the generator is then put where one try at
-    a time would have left it (PCG64 `advance`), so the episodes are exactly those of
-    `rejection_sample`, only faster in dense crowds.
-    """
-    if not hasattr(rng.bit_generator, "advance"):
-        return rejection_sample(lambda: build(rng.random(width)), accept, what)
-    budget = _budget.get()
-
-    def allowed(tries: int) -> int:
-        return tries if budget is None else min(tries, budget.remaining())
-
-    def spend(tries: int) -> None:
-        if budget is not None:
-            budget.spend(tries)
-
-    tried = 0
-    while tried < SINGLE_TRIES and allowed(1):
-        tried += 1
-        spend(1)
-        value = build(rng.random(width))
-        if accept(value):
-            return value
-    block = FIRST_BLOCK
-    while (size := allowed(min(block, MAX_ATTEMPTS - tried))) > 0:
-        state = rng.bit_generator.state
-        draws = rng.random((size, width))
-        for k in np.flatnonzero(screen(draws)):
-            value = build(draws[k])
-            if accept(value):
-                rng.bit_generator.state = state
-                rng.bit_generator.advance(int(k + 1) * width)
-                spend(int(k + 1))
-                return value
-        spend(size)
-        tried += size
-        block = min(2 * block, LAST_BLOCK)
-    raise _crowded(what, budget)
-
-
 class Placement:
-    """Agents placed so far in one episode, for CrowdNav's rejection sampling."""
+    """Agents placed so far in one episode, for CrowdNav's rejection sampling (the rule is
+    `crowdnav.sim.scenarios.scene_kernel.start_is_free`, which the kernels use too)."""
 
     def __init__(self, robot_position: np.ndarray, robot_goal: np.ndarray, robot_radius: float, clearance: float) -> None:
-        self._positions = np.zeros((8, 2))
-        self._goals = np.zeros((8, 2))
-        self._radii = np.zeros(8)
+        self._placed = empty_placed(7)
         self.count = 0
         self.clearance = clearance
         self.add(robot_position, robot_goal, robot_radius)
@@ -188,52 +154,55 @@ class Placement:
     @property
     def positions(self) -> np.ndarray:
         """Starts (K, 2) of the agents placed so far."""
-        return self._positions[: self.count]
+        return np.stack([self._placed.x[: self.count], self._placed.y[: self.count]], axis=1)
 
     @property
     def goals(self) -> np.ndarray:
         """Goals (K, 2) of the agents placed so far."""
-        return self._goals[: self.count]
+        return np.stack([self._placed.goal_x[: self.count], self._placed.goal_y[: self.count]], axis=1)
 
     @property
     def radii(self) -> np.ndarray:
         """Radii (K,) of the agents placed so far."""
-        return self._radii[: self.count]
+        return self._placed.radius[: self.count].copy()
 
     def start_is_free(self, position: np.ndarray, radius: float) -> bool:
         """CrowdNav's test: a new start keeps clear of every placed agent's start and goal."""
-        min_dist = radius + self.radii + self.clearance
-        return not ((_distance(self.positions, position) < min_dist) | (_distance(self.goals, position) < min_dist)).any()
+        return bool(start_is_free(self._placed, self.count, float(position[0]), float(position[1]), float(radius),
+                                  float(self.clearance)))
 
-    def starts_are_free(self, points: np.ndarray, radius: float) -> np.ndarray:
-        """`start_is_free` of each of `points` (K, 2) at once."""
-        min_dist = radius + self.radii + self.clearance
-        clear = np.ones(len(points), dtype=bool)
-        for placed in (self.positions, self.goals):
-            d = points[:, None, :] - placed[None]
-            clear &= (np.sqrt(d[..., 0] * d[..., 0] + d[..., 1] * d[..., 1]) >= min_dist).all(axis=1)
-        return clear
+    def _make_room(self) -> None:
+        if self.count == len(self._placed.radius):
+            self._placed = Placed(*(np.concatenate([a, np.zeros_like(a)]) for a in self._placed))
 
-    def goal_is_free(self, goal: np.ndarray, radius: float) -> bool:
-        """A new goal keeps clear of every placed agent's goal."""
-        return not (_distance(self.goals, goal) < radius + self.radii + self.clearance).any()
+    def place(self, rng: np.random.Generator, what: str, placer: Callable[..., tuple], *args: float) -> None:
+        """Add one agent with a placer of `crowdnav.sim.scenarios.scene_kernel` (called as
+        `placer(words, placed, count, *args, clearance, max_attempts, restarted, budget)`), drawing
+        from `rng` and, in a redrawn scene, from its budget; raises PlacementError without room."""
+        budget = _budget.get()
+        restarted = budget is not None and budget.restarted
+        left = budget.remaining() if budget is not None and restarted else MAX_ATTEMPTS
+        self._make_room()
+        words = read_state(rng)
+        result = placer(words, self._placed, self.count, *args, float(self.clearance), MAX_ATTEMPTS, restarted, left)
+        tries = result[1] if len(result) == 3 else 0  # (a circle walker's tries say whether it advanced)
+        write_state(rng, words, empty_buffer=tries > SINGLE_TRIES)
+        if budget is not None:
+            budget.spend(left - result[-1])
+        if not result[0]:
+            raise _crowded(what, budget)
+        self.count += 1
 
     def add(self, position: np.ndarray, goal: np.ndarray, radius: float) -> None:
         """Place an agent."""
-        if self.count == len(self._radii):
-            self._positions, self._goals = (np.concatenate([a, np.zeros_like(a)]) for a in (self._positions, self._goals))
-            self._radii = np.concatenate([self._radii, np.zeros_like(self._radii)])
-        self._positions[self.count], self._goals[self.count], self._radii[self.count] = position, goal, radius
+        self._make_room()
+        put(self._placed, self.count, float(position[0]), float(position[1]), float(goal[0]), float(goal[1]),
+            float(radius))
         self.count += 1
 
     def humans(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Starts (N, 2), goals (N, 2) and radii (N,) of the humans (everyone but the robot)."""
-        return self.positions[1:].copy(), self.goals[1:].copy(), self.radii[1:].copy()
-
-
-def _distance(points: np.ndarray, point: np.ndarray) -> np.ndarray:
-    d = points - point
-    return np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1])
+        return self.positions[1:], self.goals[1:], self.radii[1:]
 
 
 def crowd_draw(config: CrowdConfig, robot: RobotConfig, circle_radius: float) -> CrowdDraw:
@@ -245,12 +214,14 @@ def crowd_draw(config: CrowdConfig, robot: RobotConfig, circle_radius: float) ->
 
 
 def human_attributes(rng: np.random.Generator, config: CrowdConfig) -> tuple[float, float]:
-    """(radius, v_pref) of a new human; CrowdNav's random attributes when enabled."""
-    if config.randomize_attributes:
-        v_pref = rng.uniform(0.5, 1.5)
-        radius = rng.uniform(0.3, 0.5)
-        return float(radius), float(v_pref)
-    return config.human_radius, config.human_v_pref
+    """(radius, v_pref) of a new human (`crowdnav.sim.scenarios.scene_kernel.attributes`, drawn
+    from the generator)."""
+    if not config.randomize_attributes:
+        return config.human_radius, config.human_v_pref
+    words = read_state(rng)
+    v_pref, radius = attributes(words, True, float(config.human_v_pref), float(config.human_radius))
+    write_state(rng, words)
+    return float(radius), float(v_pref)
 
 
 def episode(placement: Placement, v_pref: list[float], robot: RobotConfig, robot_heading: float,
@@ -272,3 +243,20 @@ def episode(placement: Placement, v_pref: list[float], robot: RobotConfig, robot
         robot_heading=robot_heading,
         walls=np.zeros((0, 4)) if walls is None else np.asarray(walls, dtype=float),
     )
+
+
+def one_episode(starts: EpisodeStarts, row: int = 0, walls: np.ndarray | None = None) -> EpisodeStart:
+    """Episode `row` of a batch of starts."""
+    def robot(value: np.ndarray) -> np.ndarray:
+        return np.array(value[row] if np.ndim(value) == 2 else value, dtype=float)
+
+    n = starts.human_position.shape[1] if starts.human_count is None else int(starts.human_count[row])
+    group = np.full(n, -1, dtype=np.int64) if starts.human_group is None else starts.human_group[row, :n].copy()
+    return EpisodeStart(
+        human_position=starts.human_position[row, :n].copy(), human_goal=starts.human_goal[row, :n].copy(),
+        human_velocity=np.zeros((n, 2)), human_radius=starts.human_radius[row, :n].copy(),
+        human_v_pref=starts.human_v_pref[row, :n].copy(), human_group=group,
+        robot_position=robot(starts.robot_position), robot_goal=robot(starts.robot_goal),
+        robot_radius=starts.robot_radius, robot_v_pref=starts.robot_v_pref, robot_heading=starts.robot_heading,
+        walls=np.zeros((0, 4)) if walls is None else walls,
+        time_limit=None if starts.time_limit is None else float(starts.time_limit[row]))

@@ -9,41 +9,10 @@ from pydantic import PositiveFloat
 
 from crowdnav.sim.pcg64 import read_state, write_state
 from crowdnav.sim.robot import RobotConfig
-from crowdnav.sim.scenarios.base import (
-    SCENARIOS,
-    CrowdConfig,
-    Placement,
-    crowd_draw,
-    crowded_error,
-    episode,
-    human_attributes,
-    rejection_sample_blocks,
-)
+from crowdnav.sim.scenarios.base import SCENARIOS, CrowdConfig, crowd_draw, crowded_error, one_episode
 from crowdnav.sim.scenarios.circle_crossing_kernel import sample_circle_crossings
-from crowdnav.sim.scenarios.scene_kernel import Scenes, empty_scenes
+from crowdnav.sim.scenarios.scene_kernel import Scenes, empty_placed, empty_scenes
 from crowdnav.sim.state import EpisodeStart, EpisodeStarts
-
-
-def place_circle_crosser(rng: np.random.Generator, placement: Placement, radius: float, v_pref: float,
-                         circle_radius: float) -> None:
-    """Add one human on the circle with ±v_pref/2 noise in x and y, aiming at the antipode.
-
-    A try draws three numbers (angle, then the noise in x and y), as CrowdNav's loop does."""
-    def build(u: np.ndarray) -> np.ndarray:
-        angle = u[0] * 2 * np.pi
-        noise = (u[1:3] - 0.5) * v_pref
-        return circle_radius * np.array([np.cos(angle), np.sin(angle)]) + noise
-
-    def screen(u: np.ndarray) -> np.ndarray:
-        angle = u[:, 0] * 2 * np.pi
-        points = circle_radius * np.stack([np.cos(angle), np.sin(angle)], axis=1) + (u[:, 1:3] - 0.5) * v_pref
-        # Exact checks follow for the tries that pass; a margin keeps a rounding difference between
-        # the batched and the single computation from hiding a try that would pass.
-        return placement.starts_are_free(points, radius - 1e-9)
-
-    position = rejection_sample_blocks(rng, 3, screen, build, lambda p: placement.start_is_free(p, radius),
-                                       "a circle crosser")
-    placement.add(position, -position, radius)
 
 
 class CircleCrossingConfig(CrowdConfig):
@@ -64,24 +33,14 @@ class CircleCrossing:
 
     def sample(self, rng: np.random.Generator) -> EpisodeStart:
         """Initial state of one episode."""
-        r = self.config.circle_radius
-        placement = Placement(np.array([0.0, -r]), np.array([0.0, r]), self.robot.radius, self.config.spawn_clearance)
-        v_prefs = []
-        for _ in range(self.config.num_humans):
-            radius, v_pref = human_attributes(rng, self.config)
-            self.place_human(rng, placement, radius, v_pref)
-            v_prefs.append(v_pref)
-        return episode(placement, v_prefs, self.robot, np.pi / 2)
-
-    def place_human(self, rng: np.random.Generator, placement: Placement, radius: float, v_pref: float) -> None:
-        """Add one human of this scenario's kind to the placement."""
-        place_circle_crosser(rng, placement, radius, v_pref, self.config.circle_radius)
+        return one_episode(self.sample_batch([rng]))
 
     def sample_batch(self, rngs: list[np.random.Generator]) -> EpisodeStarts:
-        """`sample_episode(self, rng)` for each generator, in one kernel call (the same episodes)."""
+        """One episode for each generator, in one kernel call."""
         words = np.stack([read_state(rng) for rng in rngs])
         scenes = empty_scenes(len(rngs), self.config.num_humans)
-        sample_circle_crossings(words, crowd_draw(self.config, self.robot, self.config.circle_radius), scenes)
+        sample_circle_crossings(words, crowd_draw(self.config, self.robot, self.config.circle_radius),
+                                empty_placed(self.config.num_humans), scenes)
         return self._batch_starts(rngs, words, scenes, "a circle crosser")
 
     def _batch_starts(self, rngs: list[np.random.Generator], words: np.ndarray, scenes: Scenes,

@@ -8,16 +8,8 @@ import numpy as np
 from pydantic import PositiveFloat
 
 from crowdnav.sim.robot import RobotConfig
-from crowdnav.sim.scenarios.base import (
-    SCENARIOS,
-    CrowdConfig,
-    Placement,
-    episode,
-    human_attributes,
-    rejection_sample,
-)
-from crowdnav.sim.scenarios.circle_crossing import place_circle_crosser
-from crowdnav.sim.scenarios.square_crossing import place_square_crosser
+from crowdnav.sim.scenarios.base import SCENARIOS, CrowdConfig, Placement, episode, human_attributes
+from crowdnav.sim.scenarios.scene_kernel import place_circle_walker, place_square_walker, place_standing
 from crowdnav.sim.state import EpisodeStart
 
 # CrowdNav's distributions of the human count (crowd_sim.py, rule 'mixed').
@@ -54,26 +46,21 @@ class Mixed:
 
     def sample(self, rng: np.random.Generator) -> EpisodeStart:
         """Initial state of one episode."""
-        r = self.config.circle_radius
-        placement = Placement(np.array([0.0, -r]), np.array([0.0, r]), self.robot.radius, self.config.spawn_clearance)
+        c, r = self.config, self.config.circle_radius
+        placement = Placement(np.array([0.0, -r]), np.array([0.0, r]), self.robot.radius, c.spawn_clearance)
         static = rng.random() < STATIC_SHARE
         counts = STATIC_COUNTS if static else DYNAMIC_COUNTS
         num = int(rng.choice(list(counts), p=list(counts.values())))
-        num = round(num * self.config.num_humans / CROWDNAV_HUMANS)
+        num = round(num * c.num_humans / CROWDNAV_HUMANS)
         v_prefs = []
         for i in range(num):
-            radius, v_pref = human_attributes(rng, self.config)
+            radius, v_pref = human_attributes(rng, c)
             if static:
-                width, height = STATIC_AREA
-                sign = -1.0 if rng.random() > 0.5 else 1.0
-                position = rejection_sample(
-                    lambda: np.array([rng.random() * width * 0.5 * sign, (rng.random() - 0.5) * height]),
-                    lambda p: placement.start_is_free(p, radius), "a standing human")
-                placement.add(position, position, radius)
+                placement.place(rng, "a standing human", place_standing, radius, *STATIC_AREA)
             elif i < 2:
-                place_circle_crosser(rng, placement, radius, v_pref, r)
+                placement.place(rng, "a circle crosser", place_circle_walker, radius, v_pref, r)
             else:
-                place_square_crosser(rng, placement, radius, self.config.square_width)
+                placement.place(rng, "a square crosser", place_square_walker, radius, c.square_width)
             v_prefs.append(v_pref)
         return episode(placement, v_prefs, self.robot, np.pi / 2)
 

@@ -8,28 +8,11 @@ import numpy as np
 from pydantic import PositiveFloat
 
 from crowdnav.sim.pcg64 import read_state
-from crowdnav.sim.scenarios.base import (
-    SCENARIOS,
-    CrowdConfig,
-    Placement,
-    crowd_draw,
-    rejection_sample,
-)
+from crowdnav.sim.scenarios.base import SCENARIOS, CrowdConfig, crowd_draw
 from crowdnav.sim.scenarios.circle_crossing import CircleCrossing
-from crowdnav.sim.scenarios.scene_kernel import empty_scenes
+from crowdnav.sim.scenarios.scene_kernel import empty_placed, empty_scenes
 from crowdnav.sim.scenarios.square_crossing_kernel import sample_square_crossings
 from crowdnav.sim.state import EpisodeStarts
-
-
-def place_square_crosser(rng: np.random.Generator, placement: Placement, radius: float, width: float) -> None:
-    """Add one human starting in a random half of the square, with a goal in the other half."""
-    sign = -1.0 if rng.random() > 0.5 else 1.0
-    def draw(side: float) -> np.ndarray:
-        return np.array([rng.random() * width * 0.5 * side, (rng.random() - 0.5) * width])
-
-    position = rejection_sample(lambda: draw(sign), lambda p: placement.start_is_free(p, radius), "a square crosser")
-    goal = rejection_sample(lambda: draw(-sign), lambda g: placement.goal_is_free(g, radius), "a square crosser's goal")
-    placement.add(position, goal, radius)
 
 
 class SquareCrossingConfig(CrowdConfig):
@@ -46,16 +29,13 @@ class SquareCrossing(CircleCrossing):
     config: SquareCrossingConfig  # type: ignore[assignment]  # (its own section, beside circle crossing's)
 
     def sample_batch(self, rngs: list[np.random.Generator]) -> EpisodeStarts:
-        """`sample_episode(self, rng)` for each generator, in one kernel call (the same episodes)."""
+        """One episode for each generator, in one kernel call."""
         c = self.config
         words = np.stack([read_state(rng) for rng in rngs])
         scenes = empty_scenes(len(rngs), c.num_humans)
-        sample_square_crossings(words, crowd_draw(c, self.robot, c.circle_radius), float(c.square_width), scenes)
+        sample_square_crossings(words, crowd_draw(c, self.robot, c.circle_radius), float(c.square_width),
+                                empty_placed(c.num_humans), scenes)
         return self._batch_starts(rngs, words, scenes, "a square crosser")
-
-    def place_human(self, rng: np.random.Generator, placement: Placement, radius: float, v_pref: float) -> None:
-        """Add one square crosser to the placement."""
-        place_square_crosser(rng, placement, radius, self.config.square_width)
 
     def new_goal(self, rng: np.random.Generator, position: np.ndarray) -> np.ndarray:
         """A random point in the other half of the square."""
