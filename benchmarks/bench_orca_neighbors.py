@@ -59,7 +59,9 @@ def crowd_phases(humans: int, square: bool) -> list[tuple[np.ndarray, ...]]:
             sim.step(np.zeros((ENVS, 2)))
             step += 1
         agents = ORCAAgents(*(a.copy() for a in AgentArrays().get(ENVS, humans + 1)))
-        fill_agents(s.humans(), s.robot(), running, 0.01, agents)
+        fill_agents(s.human_position, s.human_velocity, s.human_radius, s.human_v_pref, s.human_active, s.human_goal,
+                    s.robot_position, s.robot_velocity, s.robot_radius, s.robot_v_pref, s.robot_visible, running, 0.01,
+                    *agents)
         phases.append(agents)
     return phases
 

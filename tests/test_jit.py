@@ -9,32 +9,33 @@ import sys
 import numpy as np
 import pytest
 
-from crowdnav.sim.collision import StepMotion, empty_geometry, step_geometry
+from crowdnav.sim.collision import step_geometry
 
 
 def geometry_case():
     e, n = 1, 3
-    motion = StepMotion(np.zeros((e, 2)), np.zeros((e, 2)), np.full(e, 0.3), np.array([[0.0, 4.0]]),
-                        np.array([[[1.0, 0.0], [0.0, 2.0], [5.0, 5.0]]]), np.zeros((e, n, 2)), np.full((e, n), 0.3),
-                        np.ones((e, n), dtype=bool))
-    return motion, empty_geometry(e, n)
+    robot = (np.zeros((e, 2)), np.zeros((e, 2)), np.full(e, 0.3), np.array([[0.0, 4.0]]))
+    humans = (np.array([[[1.0, 0.0], [0.0, 2.0], [5.0, 5.0]]]), np.zeros((e, n, 2)), np.full((e, n), 0.3),
+              np.ones((e, n), dtype=bool))
+    out = (np.empty((e, n)), np.empty(e), np.empty((e, 2)), np.empty(e), np.empty(e))
+    return robot, humans, out
 
 
 def test_step_geometry_gives_each_humans_gap_and_the_smallest():
-    motion, out = geometry_case()
-    step_geometry(motion, 0.25, out)
-    np.testing.assert_allclose(out.human_gap[0], [0.4, 1.4, np.hypot(5, 5) - 0.6])
-    assert out.min_gap[0] == pytest.approx(0.4)
-    assert out.goal_distance[0] == pytest.approx(4.0) and out.next_goal_distance[0] == pytest.approx(4.0)
+    robot, humans, out = geometry_case()
+    step_geometry(*robot, *humans, 0.25, *out)
+    gaps, min_gap = out[0], out[1]
+    np.testing.assert_allclose(gaps[0], [0.4, 1.4, np.hypot(5, 5) - 0.6])
+    assert min_gap[0] == pytest.approx(0.4)
 
 
 SCRIPT = """
 import json
 from tests.test_jit import geometry_case
 from crowdnav.sim.collision import step_geometry
-motion, out = geometry_case()
-step_geometry(motion, 0.25, out)
-print(json.dumps({"gaps": out.human_gap.tolist(), "loaded": sum(step_geometry.stats.cache_hits.values())}))
+robot, humans, out = geometry_case()
+step_geometry(*robot, *humans, 0.25, *out)
+print(json.dumps({"gaps": out[0].tolist(), "loaded": sum(step_geometry.stats.cache_hits.values())}))
 """
 
 

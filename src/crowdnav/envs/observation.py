@@ -21,7 +21,7 @@ from crowdnav.sim.groups import reduce_groups
 from crowdnav.sim.jit import kernel
 from crowdnav.sim.record import EpisodeRecord
 from crowdnav.sim.registry import Registry, plain_config
-from crowdnav.sim.state import HumanArrays, RobotArrays, WorldState
+from crowdnav.sim.state import WorldState
 
 ROBOT_FIELDS = ("px", "py", "vx", "vy", "radius", "gx", "gy", "v_pref", "heading")
 HUMAN_FIELDS = ("px", "py", "vx", "vy", "radius")
@@ -67,44 +67,38 @@ class ObservationBuilder(Protocol):
 OBSERVATIONS: Registry[ObservationBuilder] = Registry("observation")
 
 
-class Layout(NamedTuple):
-    """The default observation's arrays for B rows, as `fill_layout` writes them."""
-
-    robot: np.ndarray  # (B, len(ROBOT_FIELDS))
-    humans: np.ndarray  # (B, N, len(HUMAN_FIELDS)), padding zeroed
-    human_mask: np.ndarray  # (B, N) int8
-    human_group: np.ndarray  # (B, N) int64, -1 for padding
-
-
-def layout(robot: RobotArrays, humans: HumanArrays) -> dict[str, np.ndarray]:
-    """The default fields of B rows (robot (B, ...), humans (B, N, ...)); padding zeroed."""
-    b, n = humans.radius.shape
-    out = Layout(np.empty((b, len(ROBOT_FIELDS))), np.empty((b, n, len(HUMAN_FIELDS))), np.empty((b, n), dtype=np.int8),
-                 np.empty((b, n), dtype=np.int64))
-    fill_layout(robot, humans, out)
-    return out._asdict()
+def layout(robot_position: np.ndarray, robot_velocity: np.ndarray, robot_radius: np.ndarray, robot_goal: np.ndarray,
+           robot_v_pref: np.ndarray, robot_heading: np.ndarray, human_position: np.ndarray, human_velocity: np.ndarray,
+           human_radius: np.ndarray, human_group: np.ndarray, human_mask: np.ndarray) -> dict[str, np.ndarray]:
+    """The default fields from batched arrays: robot (B, ...), humans (B, N, ...); padding zeroed."""
+    b, n = human_radius.shape
+    robot, humans = np.empty((b, len(ROBOT_FIELDS))), np.empty((b, n, len(HUMAN_FIELDS)))
+    mask, group = np.empty((b, n), dtype=np.int8), np.empty((b, n), dtype=np.int64)
+    fill_layout(robot_position, robot_velocity, robot_radius, robot_goal, robot_v_pref, robot_heading, human_position,
+                human_velocity, human_radius, human_group, human_mask, robot, humans, mask, group)
+    return {"robot": robot, "humans": humans, "human_mask": mask, "human_group": group}
 
 
 @kernel
-def fill_layout(robot, humans, out):
-    """`layout`'s fields (RobotArrays and HumanArrays in, a Layout out), written row by row (one
-    call instead of a dozen NumPy ones, which bound a small batch's observation): the columns of
-    ROBOT_FIELDS and HUMAN_FIELDS."""
-    for b in range(out.robot.shape[0]):
-        out.robot[b, 0], out.robot[b, 1] = robot.position[b, 0], robot.position[b, 1]
-        out.robot[b, 2], out.robot[b, 3] = robot.velocity[b, 0], robot.velocity[b, 1]
-        out.robot[b, 4] = robot.radius[b]
-        out.robot[b, 5], out.robot[b, 6] = robot.goal[b, 0], robot.goal[b, 1]
-        out.robot[b, 7], out.robot[b, 8] = robot.v_pref[b], robot.heading[b]
-        for i in range(out.humans.shape[1]):
-            active = humans.active[b, i]
-            out.human_mask[b, i] = 1 if active else 0
-            out.human_group[b, i] = humans.group[b, i] if active else -1
-            out.humans[b, i, 0] = humans.position[b, i, 0] if active else 0.0
-            out.humans[b, i, 1] = humans.position[b, i, 1] if active else 0.0
-            out.humans[b, i, 2] = humans.velocity[b, i, 0] if active else 0.0
-            out.humans[b, i, 3] = humans.velocity[b, i, 1] if active else 0.0
-            out.humans[b, i, 4] = humans.radius[b, i] if active else 0.0
+def fill_layout(robot_position, robot_velocity, robot_radius, robot_goal, robot_v_pref, robot_heading,
+                human_position, human_velocity, human_radius, human_group, human_mask, robot, humans, mask, group):
+    """`layout`'s fields, written row by row (one call instead of a dozen NumPy ones, which bound
+    a small batch's observation): the columns of ROBOT_FIELDS and HUMAN_FIELDS."""
+    for b in range(robot.shape[0]):
+        robot[b, 0], robot[b, 1] = robot_position[b, 0], robot_position[b, 1]
+        robot[b, 2], robot[b, 3] = robot_velocity[b, 0], robot_velocity[b, 1]
+        robot[b, 4] = robot_radius[b]
+        robot[b, 5], robot[b, 6] = robot_goal[b, 0], robot_goal[b, 1]
+        robot[b, 7], robot[b, 8] = robot_v_pref[b], robot_heading[b]
+        for i in range(humans.shape[1]):
+            active = human_mask[b, i]
+            mask[b, i] = 1 if active else 0
+            group[b, i] = human_group[b, i] if active else -1
+            humans[b, i, 0] = human_position[b, i, 0] if active else 0.0
+            humans[b, i, 1] = human_position[b, i, 1] if active else 0.0
+            humans[b, i, 2] = human_velocity[b, i, 0] if active else 0.0
+            humans[b, i, 3] = human_velocity[b, i, 1] if active else 0.0
+            humans[b, i, 4] = human_radius[b, i] if active else 0.0
 
 
 def humans_after_step(humans: np.ndarray, velocity: np.ndarray, time_step: float) -> np.ndarray:
@@ -144,7 +138,9 @@ class DefaultObservation:
     def observe(self, state: WorldState) -> dict[str, np.ndarray]:
         """Every env's observation, padding zeroed."""
         s = state
-        obs = layout(s.robot(), s.humans())
+        obs = layout(s.robot_position, s.robot_velocity, s.robot_radius, s.robot_goal, s.robot_v_pref,
+                     s.robot_heading, s.human_position, s.human_velocity, s.human_radius, s.human_group,
+                     s.human_active)
         if s.walls.shape[1]:
             obs.update(wall_fields(s.walls, s.wall_active))
         return obs
@@ -225,14 +221,11 @@ def record_observations(record: EpisodeRecord) -> dict[str, np.ndarray]:
     Walls are left out: the value networks do not see them.
     """
     t, n = record.steps, record.human_radius.shape[0]
-    unread = np.zeros((t, n))  # (the layout reads neither the humans' goals nor their preferred speeds)
-    robot = RobotArrays(record.robot_position[:t], record.robot_velocity[:t], np.broadcast_to(record.robot_goal, (t, 2)),
-                        np.full(t, record.robot_radius), np.full(t, record.robot_v_pref), record.robot_heading[:t],
-                        np.ones(t, dtype=bool))
-    humans = HumanArrays(record.human_position[:t], record.human_velocity[:t], unread[..., None].repeat(2, axis=2),
-                         np.broadcast_to(record.human_radius, (t, n)), unread,
-                         np.broadcast_to(record.human_group, (t, n)), np.ones((t, n), dtype=bool))
-    obs = layout(robot, humans)
+    obs = layout(record.robot_position[:t], record.robot_velocity[:t], np.full(t, record.robot_radius),
+                 np.broadcast_to(record.robot_goal, (t, 2)), np.full(t, record.robot_v_pref),
+                 record.robot_heading[:t], record.human_position[:t], record.human_velocity[:t],
+                 np.broadcast_to(record.human_radius, (t, n)), np.broadcast_to(record.human_group, (t, n)),
+                 np.ones((t, n), dtype=bool))
     obs[PRIVILEGED_KEY] = record.human_velocity[1 : t + 1]
     return obs
 

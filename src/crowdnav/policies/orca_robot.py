@@ -52,7 +52,7 @@ class ORCARobot:
         """The robot's ORCA velocity among the observed humans (and walls)."""
         robot, humans, p = obs["robot"], obs["humans"], self.params
         agents = self._agents.get(humans.shape[0], humans.shape[1] + 1)
-        _fill_agents(robot, humans, obs["human_mask"], float(p.radius_margin + self.safety_space), agents)
+        _fill_agents(robot, humans, obs["human_mask"], float(p.radius_margin + self.safety_space), *agents)
         out = solve(agents, self._obstacles_for(obs), self._settings)
         return velocity_to_action(out[:, 0], robot[:, ROBOT.heading], self.kinematics)
 
@@ -63,30 +63,31 @@ RADIUS, V_PREF, H_RADIUS = ROBOT.radius, ROBOT.v_pref, HUMAN.radius
 
 
 @kernel
-def _fill_agents(robot, humans, human_mask, inflate, agents):
-    """Write the kernel's agents (ORCAAgents, E x (1 + N)) in one call instead of a dozen small
-    array operations: the robot is agent 0, toward its goal at most at v_pref
-    (`preferred_velocity`); every observed human is a neighbour that is not computed (max speed
-    1); all radii are inflated by `inflate`."""
+def _fill_agents(robot, humans, human_mask, inflate, position, velocity, radius, max_speed, pref, compute,
+                 observable):
+    """Write the kernel's agent arrays (E, 1 + N, ...) in one call instead of a dozen small array
+    operations: the robot is agent 0, toward its goal at most at v_pref (`preferred_velocity`);
+    every observed human is a neighbour that is not computed (max speed 1); all radii are
+    inflated by `inflate`."""
     n_envs, n = humans.shape[0], humans.shape[1]
     for e in range(n_envs):
         gx, gy = robot[e, GX] - robot[e, PX], robot[e, GX + 1] - robot[e, PX + 1]
         v_pref, dist = robot[e, V_PREF], np.hypot(gx, gy)
         scale = v_pref / max(dist, 1e-12) if dist > v_pref else 1.0
-        agents.pref_velocity[e, 0, 0], agents.pref_velocity[e, 0, 1] = gx * scale, gy * scale
+        pref[e, 0, 0], pref[e, 0, 1] = gx * scale, gy * scale
         for k in range(2):
-            agents.position[e, 0, k] = robot[e, PX + k]
-            agents.velocity[e, 0, k] = robot[e, VX + k]
-        agents.radius[e, 0] = robot[e, RADIUS] + inflate
-        agents.max_speed[e, 0] = v_pref
-        agents.compute[e, 0] = True
-        agents.observable[e, 0] = False
+            position[e, 0, k] = robot[e, PX + k]
+            velocity[e, 0, k] = robot[e, VX + k]
+        radius[e, 0] = robot[e, RADIUS] + inflate
+        max_speed[e, 0] = v_pref
+        compute[e, 0] = True
+        observable[e, 0] = False
         for i in range(n):
             for k in range(2):
-                agents.position[e, i + 1, k] = humans[e, i, HX + k]
-                agents.velocity[e, i + 1, k] = humans[e, i, HVX + k]
-                agents.pref_velocity[e, i + 1, k] = 0.0
-            agents.radius[e, i + 1] = humans[e, i, H_RADIUS] + inflate
-            agents.max_speed[e, i + 1] = 1.0
-            agents.compute[e, i + 1] = False
-            agents.observable[e, i + 1] = human_mask[e, i] != 0
+                position[e, i + 1, k] = humans[e, i, HX + k]
+                velocity[e, i + 1, k] = humans[e, i, HVX + k]
+                pref[e, i + 1, k] = 0.0
+            radius[e, i + 1] = humans[e, i, H_RADIUS] + inflate
+            max_speed[e, i + 1] = 1.0
+            compute[e, i + 1] = False
+            observable[e, i + 1] = human_mask[e, i] != 0

@@ -210,7 +210,8 @@ class CrowdSimulator:
         reward, terms = self.reward_fn(ctx, outcome)
         if not everyone:
             reward = reward * running
-        move_agents(s.humans(), s.robot(), s.time, human_velocity, robot_velocity, robot_heading, running, self.time_step)
+        move_agents(s.human_position, s.human_velocity, s.robot_position, s.robot_velocity, s.robot_heading, s.time,
+                    human_velocity, robot_velocity, robot_heading, running, self.time_step)
         self._stale |= running  # (the planned velocities of the envs that did not run stay valid)
         self.follow_tracks(running)
         self.regoal(running)
@@ -228,7 +229,8 @@ class CrowdSimulator:
         s = self.state
         if not s.human_track.shape[2]:
             return
-        follow_tracks(s.humans(), s.human_track, s.time, envs, self.time_step)
+        follow_tracks(s.human_track, s.human_position, s.human_velocity, s.human_goal, s.human_radius, s.human_active,
+                      s.time, envs, self.time_step)
 
     def regoal(self, running: np.ndarray) -> None:
         """After a step of the `running` envs (E,): where the config has humans take new goals
@@ -243,18 +245,19 @@ class CrowdSimulator:
 
 
 @kernel
-def move_agents(humans, robot, time, new_human_velocity, new_robot_velocity, new_heading, running, time_step):
-    """Every agent (HumanArrays, RobotArrays) of the `running` envs (E,) takes its new velocity and
-    moves along it for one step, in place; the clocks `time` (E,) advance."""
+def move_agents(human_position, human_velocity, robot_position, robot_velocity, robot_heading, time,
+                new_human_velocity, new_robot_velocity, new_heading, running, time_step):
+    """Every agent of the `running` envs (E,) takes its new velocity and moves along it for one
+    step, in place; the clocks advance."""
     for e in range(running.shape[0]):
         if not running[e]:
             continue
-        for i in range(humans.position.shape[1]):
+        for i in range(human_position.shape[1]):
             for k in range(2):
-                humans.velocity[e, i, k] = new_human_velocity[e, i, k]
-                humans.position[e, i, k] += new_human_velocity[e, i, k] * time_step
+                human_velocity[e, i, k] = new_human_velocity[e, i, k]
+                human_position[e, i, k] += new_human_velocity[e, i, k] * time_step
         for k in range(2):
-            robot.velocity[e, k] = new_robot_velocity[e, k]
-            robot.position[e, k] += new_robot_velocity[e, k] * time_step
-        robot.heading[e] = new_heading[e]
+            robot_velocity[e, k] = new_robot_velocity[e, k]
+            robot_position[e, k] += new_robot_velocity[e, k] * time_step
+        robot_heading[e] = new_heading[e]
         time[e] += time_step

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
-from typing import Any, NamedTuple
+from typing import Any
 
 import numpy as np
 
@@ -44,30 +44,6 @@ class EpisodeStart:
         return int(self.human_position.shape[0])
 
 
-class HumanArrays(NamedTuple):
-    """A kernel's view of the humans of E envs (the WorldState's own arrays, not copies)."""
-
-    position: np.ndarray  # (E, N, 2) metres
-    velocity: np.ndarray  # (E, N, 2) m/s
-    goal: np.ndarray  # (E, N, 2) metres
-    radius: np.ndarray  # (E, N) metres
-    v_pref: np.ndarray  # (E, N) m/s
-    group: np.ndarray  # (E, N) int, -1 for a lone walker
-    active: np.ndarray  # (E, N) bool
-
-
-class RobotArrays(NamedTuple):
-    """A kernel's view of the robots of E envs (the WorldState's own arrays, not copies)."""
-
-    position: np.ndarray  # (E, 2) metres
-    velocity: np.ndarray  # (E, 2) m/s
-    goal: np.ndarray  # (E, 2) metres
-    radius: np.ndarray  # (E,) metres
-    v_pref: np.ndarray  # (E,) m/s
-    heading: np.ndarray  # (E,) radians
-    visible: np.ndarray  # (E,) bool
-
-
 @dataclass
 class WorldState:
     """Mutable state of E envs; humans padded to N with `human_active`, walls padded to W."""
@@ -102,16 +78,6 @@ class WorldState:
     def max_humans(self) -> int:
         """N, the humans each env has room for."""
         return int(self.human_position.shape[1])
-
-    def humans(self) -> HumanArrays:
-        """The humans' arrays, named, for a kernel (writes to them change the state)."""
-        return HumanArrays(self.human_position, self.human_velocity, self.human_goal, self.human_radius,
-                           self.human_v_pref, self.human_group, self.human_active)
-
-    def robot(self) -> RobotArrays:
-        """The robots' arrays, named, for a kernel (writes to them change the state)."""
-        return RobotArrays(self.robot_position, self.robot_velocity, self.robot_goal, self.robot_radius,
-                           self.robot_v_pref, self.robot_heading, self.robot_visible)
 
     def copy(self) -> WorldState:
         """A deep copy."""

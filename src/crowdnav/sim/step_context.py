@@ -9,7 +9,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from crowdnav.sim.collision import StepMotion, empty_geometry, step_geometry
+from crowdnav.sim.collision import step_geometry
 from crowdnav.sim.groups import group_gaps, max_groups
 
 
@@ -38,11 +38,12 @@ def step_context(time_step: float, robot_position: np.ndarray, robot_velocity: n
                  elapsed: np.ndarray, time_limit: np.ndarray | None) -> StepContext:
     """The context of a step of straight motion; humans move at `human_velocity`, their velocity
     before the step (CrowdNav's collision check). Shapes as in `StepContext`."""
-    motion = StepMotion(robot_position, robot_velocity, robot_radius, robot_goal, human_position, human_velocity,
-                        human_radius, human_active)
-    geometry = empty_geometry(*human_radius.shape)
-    step_geometry(motion, time_step, geometry)
-    next_position = geometry.robot_next_position
+    b = robot_radius.shape[0]
+    gaps, min_gap, next_position = np.empty(human_radius.shape), np.empty(b), np.empty((b, 2))
+    goal_distance, next_goal_distance = np.empty(b), np.empty(b)
+    step_geometry(robot_position, robot_velocity, robot_radius, robot_goal, human_position,
+                              human_velocity, human_radius, human_active, time_step, gaps, min_gap, next_position,
+                              goal_distance, next_goal_distance)
     if (human_group >= 0).any():
         # Where the step ends: the robot moved, the humans at their pre-step velocity (as for collisions).
         groups = np.empty((human_group.shape[0], max_groups(human_group.shape[1])))
@@ -53,7 +54,6 @@ def step_context(time_step: float, robot_position: np.ndarray, robot_velocity: n
     return StepContext(
         time_step=time_step, robot_position=robot_position, robot_next_position=next_position,
         robot_velocity=robot_velocity, robot_radius=robot_radius,
-        goal_distance=geometry.goal_distance, next_goal_distance=geometry.next_goal_distance,
-        human_gap=geometry.human_gap, human_active=human_active, human_group=human_group, min_gap=geometry.min_gap,
-        group_gap=groups,
+        goal_distance=goal_distance, next_goal_distance=next_goal_distance,
+        human_gap=gaps, human_active=human_active, human_group=human_group, min_gap=min_gap, group_gap=groups,
         elapsed=elapsed, time_limit=time_limit)

@@ -38,25 +38,24 @@ def resample_track(track: np.ndarray, track_step: float, time_step: float, point
 
 
 @kernel
-def follow_tracks(humans, track, time, envs, time_step):
-    """Enter and leave the humans (HumanArrays) of the `envs` (E,) mask as their tracks (E, N, K, 2)
-    say, in place; `time` (E,) the episodes' clocks."""
-    points = track.shape[2]
+def follow_tracks(human_track, human_position, human_velocity, human_goal, human_radius, human_active, time, envs,
+                  time_step):
+    """Enter and leave the humans of the `envs` (E,) mask as their tracks say, in place."""
+    points = human_track.shape[2]
     if points == 0:
         return
-    for e in range(track.shape[0]):
+    for e in range(human_track.shape[0]):
         if not envs[e]:
             continue
         k = int(round(time[e] / time_step))
-        for i in range(track.shape[1]):
-            on_track = k < points and not np.isnan(track[e, i, k, 0])
-            if on_track and not humans.active[e, i]:
-                humans.active[e, i] = True
+        for i in range(human_track.shape[1]):
+            on_track = k < points and not np.isnan(human_track[e, i, k, 0])
+            if on_track and not human_active[e, i]:
+                human_active[e, i] = True
                 for d in range(2):
-                    humans.position[e, i, d] = track[e, i, k, d]
-                    humans.velocity[e, i, d] = 0.0
-            elif not on_track and humans.active[e, i]:
-                gap = np.hypot(humans.position[e, i, 0] - humans.goal[e, i, 0],
-                               humans.position[e, i, 1] - humans.goal[e, i, 1])
-                if gap < humans.radius[e, i] + 1e-9:
-                    humans.active[e, i] = False
+                    human_position[e, i, d] = human_track[e, i, k, d]
+                    human_velocity[e, i, d] = 0.0
+            elif not on_track and human_active[e, i]:
+                gap = np.hypot(human_position[e, i, 0] - human_goal[e, i, 0], human_position[e, i, 1] - human_goal[e, i, 1])
+                if gap < human_radius[e, i] + 1e-9:
+                    human_active[e, i] = False

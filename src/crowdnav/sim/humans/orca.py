@@ -66,7 +66,9 @@ class ORCAHumans:
         """ORCA's new velocities of the running envs' humans."""
         p, s, o = self.params, state, state.obstacles
         agents = self._agents.get(s.num_envs, s.max_humans + 1)
-        fill_agents(s.humans(), s.robot(), running, p.radius_margin, agents)
+        fill_agents(s.human_position, s.human_velocity, s.human_radius, s.human_v_pref, s.human_active, s.human_goal,
+                    s.robot_position, s.robot_velocity, s.robot_radius, s.robot_v_pref, s.robot_visible, running,
+                    p.radius_margin, *agents)
         if self._settings.time_step != time_step:
             self._settings = p.settings(time_step)
         out = solve(agents, o, self._settings, self.threads)
@@ -79,30 +81,32 @@ def _orca(config: ORCAConfig) -> ORCAHumans:
 
 
 @kernel
-def fill_agents(humans, robot, running, radius_margin, agents):
-    """Write ORCA's agents (ORCAAgents, E x (N + 1)) from the world's HumanArrays and RobotArrays:
-    humans first, toward their goals at most at v_pref, computed where active and `running`; the
-    robot last, never computed, observable when visible; radii inflated by `radius_margin`."""
-    n_envs, n = humans.position.shape[0], humans.position.shape[1]
+def fill_agents(human_position, human_velocity, human_radius, human_v_pref, human_active, human_goal,
+                 robot_position, robot_velocity, robot_radius, robot_v_pref, robot_visible, running,
+                 radius_margin, position, velocity, radius, max_speed, pref, compute, observable):
+    """Write ORCA's agent arrays (E, N + 1, ...) from `AgentArrays`: humans first, toward their
+    goals at most at v_pref, computed where active and running; the robot last, never computed,
+    observable when visible; radii inflated by `radius_margin`."""
+    n_envs, n = human_position.shape[0], human_position.shape[1]
     for e in range(n_envs):
         for i in range(n):
-            gx = humans.goal[e, i, 0] - humans.position[e, i, 0]
-            gy = humans.goal[e, i, 1] - humans.position[e, i, 1]
-            v_pref, dist = humans.v_pref[e, i], np.hypot(gx, gy)
+            gx = human_goal[e, i, 0] - human_position[e, i, 0]
+            gy = human_goal[e, i, 1] - human_position[e, i, 1]
+            v_pref, dist = human_v_pref[e, i], np.hypot(gx, gy)
             scale = v_pref / max(dist, 1e-12) if dist > v_pref else 1.0
-            agents.pref_velocity[e, i, 0], agents.pref_velocity[e, i, 1] = gx * scale, gy * scale
+            pref[e, i, 0], pref[e, i, 1] = gx * scale, gy * scale
             for k in range(2):
-                agents.position[e, i, k] = humans.position[e, i, k]
-                agents.velocity[e, i, k] = humans.velocity[e, i, k]
-            agents.radius[e, i] = humans.radius[e, i] + radius_margin
-            agents.max_speed[e, i] = v_pref
-            agents.compute[e, i] = humans.active[e, i] and running[e]
-            agents.observable[e, i] = humans.active[e, i]
+                position[e, i, k] = human_position[e, i, k]
+                velocity[e, i, k] = human_velocity[e, i, k]
+            radius[e, i] = human_radius[e, i] + radius_margin
+            max_speed[e, i] = v_pref
+            compute[e, i] = human_active[e, i] and running[e]
+            observable[e, i] = human_active[e, i]
         for k in range(2):
-            agents.position[e, n, k] = robot.position[e, k]
-            agents.velocity[e, n, k] = robot.velocity[e, k]
-            agents.pref_velocity[e, n, k] = 0.0
-        agents.radius[e, n] = robot.radius[e] + radius_margin
-        agents.max_speed[e, n] = robot.v_pref[e]
-        agents.compute[e, n] = False
-        agents.observable[e, n] = robot.visible[e]
+            position[e, n, k] = robot_position[e, k]
+            velocity[e, n, k] = robot_velocity[e, k]
+            pref[e, n, k] = 0.0
+        radius[e, n] = robot_radius[e] + radius_margin
+        max_speed[e, n] = robot_v_pref[e]
+        compute[e, n] = False
+        observable[e, n] = robot_visible[e]
