@@ -40,7 +40,7 @@ class CrowdDraw(NamedTuple):
 class Scenes(NamedTuple):
     """K scenes as a kernel writes them: human starts and goals (K, n, 2), radius and v_pref
     (K, n), group ids (K, n; -1 alone), ok (K,) placed, advanced (K,) a generator whose buffered
-    32-bit half the draw emptied (as NumPy's PCG64 `advance` does: see `place_circle_walker`)."""
+    32-bit half the draw empties (see SINGLE_TRIES)."""
 
     position: np.ndarray
     goal: np.ndarray
@@ -62,7 +62,11 @@ class Placed(NamedTuple):
     radius: np.ndarray
 
 
-SINGLE_TRIES = 8  # tries after which CrowdNav's generator state counts as advanced (see place_circle_walker)
+# A circle walker that takes more than SINGLE_TRIES tries empties its generator's buffered 32-bit
+# half, as an earlier sampler (which jumped over tries it screened in blocks with PCG64's
+# `advance`) did: kept so that every episode, the group sizes drawn after a redraw included, stays
+# the one the published results were computed on.
+SINGLE_TRIES = 8
 
 
 def empty_scenes(k: int, n: int) -> Scenes:
@@ -136,8 +140,8 @@ def place_circle_walker(words, placed, count, radius, v_pref, circle_radius, cle
                         budget):
     """A circle crosser as agent `count`: tries (angle, noise x, noise y: three draws, as CrowdNav's
     loop) a start near the circle, ±v_pref/2, until it is free; its goal is the antipode.
-    Returns (placed, tries made, budget left); more than SINGLE_TRIES tries advance the generator
-    (CrowdNav's Python sampler jumps over the tries it screened at once, emptying its 32-bit half)."""
+    Returns (placed, tries made, budget left); the caller empties the generator's buffered
+    32-bit half after more than SINGLE_TRIES tries (see there)."""
     for attempt in range(max_attempts):
         allowed, budget = spend_try(restarted, budget)
         if not allowed:
