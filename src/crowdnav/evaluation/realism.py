@@ -26,6 +26,7 @@ centre) to another scored person in the prediction while the two stayed farther 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -162,6 +163,7 @@ def transition_prediction(transition: TransitionModel, position: np.ndarray,
     return [walked[row, :len(w)] for row, (_, _, w) in enumerate(samples)]
 
 
+@lru_cache(maxsize=8)  # (a learned predictor's file is read once for all the recordings of a run)
 def predictor_for(name: str, model: str | None = None, robot_visible: bool = False) -> TransitionModel | None:
     """The lookahead predictor `name` names (None for a formula or a human model); refuses one
     that needs the simulator's future, which a recording does not have."""
