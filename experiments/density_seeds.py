@@ -25,6 +25,7 @@ from crowdnav.evaluation.evaluate import evaluate, split_seeds
 from crowdnav.policies import make_policy
 from crowdnav.presets import load_preset
 from crowdnav.sweeps.sweep import t_975
+from crowdnav.training.run_log import validation_score
 
 # The ladder's rungs and how many test cases each is scored on.
 RUNGS = {"group_strict_5": 200, "group_strict": 500, "group_strict_20": 200, "group_strict_30": 200,
@@ -32,9 +33,8 @@ RUNGS = {"group_strict_5": 200, "group_strict": 500, "group_strict_20": 200, "gr
 
 
 def selected_row(run: Path) -> dict[str, str]:
-    """The metrics row of the model the run kept (its rule: best val_success * 1000 + val_return, first)."""
-    rows = list(csv.DictReader((run / "metrics.csv").open()))
-    return max(rows, key=lambda r: float(r["val_success"]) * 1000 + float(r["val_return"]))
+    """The metrics row of the model the run kept (the first with the best validation score)."""
+    return max(csv.DictReader((run / "metrics.csv").open()), key=validation_score)
 
 
 def test_success(run: Path, preset: str, episodes: int, policy: str) -> dict[str, float]:

@@ -19,6 +19,7 @@ from crowdnav.evaluation.summary import summary_json
 from crowdnav.policies import make_policy
 from crowdnav.policies.model_files import PRETRAINED_DIR
 from crowdnav.presets import load_preset
+from crowdnav.training.run_log import validation_score
 
 KEYS = ("success_rate", "collision_rate", "intrusion_rate", "timeout_rate", "time_to_goal", "discounted_return",
         "intrusions_per_episode", "intrusion_step_fraction")
@@ -32,7 +33,7 @@ def main() -> None:
     args = parser.parse_args()
     run = Path(args.run)
     rows = list(csv.DictReader((run / "metrics.csv").open()))
-    best = max(rows, key=lambda r: float(r["val_success"]) * 1000 + float(r["val_return"]))  # as model.pt was kept
+    best = max(rows, key=validation_score)  # as model.pt was kept
     first = next(r for r in rows if float(r["val_success"]) >= float(best["val_success"]))
     config = load_preset("group_strict")
     robot = make_policy(args.policy, config, model=run)

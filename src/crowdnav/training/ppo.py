@@ -42,7 +42,7 @@ from crowdnav.sim.splits import case_seed
 from crowdnav.training.checkpoint import read_checkpoint
 from crowdnav.training.divergence import check_finite
 from crowdnav.training.imitation import ImitationConfig, clone, concatenated, load_or_collect
-from crowdnav.training.run_log import RunLog
+from crowdnav.training.run_log import RunLog, validation_score
 
 log = logging.getLogger(__name__)
 CHECKPOINT_FILE = "checkpoint.pt"  # policy, optimizer, generators and envs: all an exact resume needs
@@ -273,7 +273,7 @@ class RunCallback(BaseCallback):
                 update={"reward": c.target_setting().reward}), c.val_episodes)
             row["stage_success"] = in_stage["val_success"]
         check_finite(self.model.policy)
-        score = row["val_success"] * 1000 + row["val_return"]
+        score = validation_score(row)
         if score > s.best:
             s.best = score
             info = {k: v for k, v in row.items() if k != "phase"} | (extra or {})

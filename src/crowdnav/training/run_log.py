@@ -13,6 +13,12 @@ LOG_FIELDS = ["phase", "episodes", "loss", "epsilon", "val_success", "val_collis
 TENSORBOARD_DIR = "tensorboard"
 
 
+def validation_score(row: dict[str, Any]) -> float:
+    """How a validation row ranks when a run keeps its best model: success first, the return
+    breaking ties (a metrics.csv row's strings work too)."""
+    return float(row["val_success"]) * 1000 + float(row["val_return"])
+
+
 class RunLog:
     """Appends one row per validation to `out/metrics.csv` (and to TensorBoard under
     `out/tensorboard` with `tensorboard=True`, which needs the `tensorboard` package)."""

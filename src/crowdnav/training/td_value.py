@@ -41,7 +41,7 @@ from crowdnav.training.checkpoint import read_checkpoint
 from crowdnav.training.config import TrainConfig
 from crowdnav.training.divergence import check_finite
 from crowdnav.training.replay import Batch, ReplayMemory
-from crowdnav.training.run_log import RunLog
+from crowdnav.training.run_log import RunLog, validation_score
 from crowdnav.training.targets import discounted_returns, td_targets
 
 log = logging.getLogger(__name__)
@@ -236,7 +236,7 @@ def imitation_phase(run: Run, out: Path, run_log: RunLog, progress: bool) -> Non
 def keep_best(run: Run, out: Path, row: dict[str, Any]) -> None:
     """Save the network when validation beats the best so far (success first, then return)."""
     check_finite(run.network)
-    score = row["val_success"] * 1000 + row["val_return"]
+    score = validation_score(row)
     if score > run.best:
         run.best = score
         save_model(out / MODEL_FILE, run.config.policy, run.network,
