@@ -15,12 +15,12 @@ from crowdnav.sim.step_context import step_context
 from crowdnav.sim.termination import INTRUSION, GroupTermination
 
 
-def context(robot, velocity, humans, groups, goal=(0.0, 10.0), dt=0.25):
+def context(robot, velocity, humans, groups, goal=(0.0, 10.0), dt=0.25, time_limit=None):
     humans = np.array(humans, float)
     n = len(humans)
     return step_context(dt, np.array([robot], float), np.array([velocity], float), np.array([0.3]),
                         np.array([goal], float), humans[None], np.zeros((1, n, 2)), np.full((1, n), 0.3),
-                        np.ones((1, n), bool), np.array([groups]), np.array([0.25]), None)
+                        np.ones((1, n), bool), np.array([groups]), np.array([0.25]), time_limit)
 
 
 def test_progress_reward_terms_by_hand():
@@ -40,6 +40,21 @@ def test_progress_reward_terms_by_hand():
     timed_total, terms = ProgressReward(timed)(ctx, np.array([RUNNING]))
     assert terms["time"][0] == pytest.approx(-0.4 * 0.25)  # per second, a step of 0.25 s
     assert timed_total[0] == pytest.approx(total[0] - 0.1)
+
+
+def test_cost_of_a_time_limit_is_paid_in_proportion_to_each_rows_limit():
+    # Two rows, the same step, limits of 30 s and 70 s (and a third without a clock).
+    rows = [context((0, 0), (0, 1), [(3.0, 0.0)], [-1], time_limit=np.array([t])) for t in (30.0, 70.0, np.inf)]
+    config = ProgressRewardConfig(c_time=0.1, c_time_limit=6.0)
+    costs = [ProgressReward(config)(ctx, np.array([RUNNING]))[1]["time"][0] for ctx in rows]
+    assert costs[0] == pytest.approx(-(0.1 * 0.25 + 6.0 * 0.25 / 30.0))
+    assert costs[1] == pytest.approx(-(0.1 * 0.25 + 6.0 * 0.25 / 70.0))
+    assert costs[2] == pytest.approx(-0.1 * 0.25)  # no limit: no share of one
+    lookahead = context((0, 0), (0, 1), [(3.0, 0.0)], [-1])  # a planner's lookahead has no clock
+    assert ProgressReward(config)(lookahead, np.array([RUNNING]))[1]["time"][0] == pytest.approx(-0.1 * 0.25)
+    # A whole limit of waiting costs c_time_limit at any crowd size.
+    assert sum(-ProgressReward(ProgressRewardConfig(c_time_limit=6.0))(rows[1], np.array([RUNNING]))[1]["time"][0]
+               for _ in range(int(70.0 / 0.25))) == pytest.approx(6.0)
 
 
 def test_smooth_avoid_sums_over_every_human_and_penalises_group_space():

@@ -4,9 +4,12 @@
     - C_disc sum_i (d_disc - d_i) 1[d_coll <= d_i <= d_disc] - C_coll sum_i 1[d_i < d_coll]
 `smooth_avoid` (eq. 8): the discomfort term without its indicator, over every human:
     - C_avoid sum_i (d_disc - d_i).
-Both add - C_group sum_g 1[inside group g's space] and - C_time dt, a cost of every step's dt
-seconds (0 by default) that makes waiting and detours expensive. d_i is the gap between the robot's and human
-i's discs along the step (as the collision check measures it), d_goal the distance to the goal.
+Both add - C_group sum_g 1[inside group g's space] and a cost of time (0 by default) that makes
+waiting and detours expensive: - C_time dt per step of dt seconds, and - C_time_limit dt / T, with T
+the episode's time limit (lasting a whole limit costs C_time_limit at every crowd size, so a large
+crowd's longer limit buys the robot patience in proportion; a planner's lookahead, with no clock,
+pays no share). d_i is the gap between the robot's and human i's discs along the step (as the
+collision check measures it), d_goal the distance to the goal.
 """
 
 from __future__ import annotations
@@ -32,6 +35,7 @@ class ShapedRewardConfig(ComponentConfig):
     d_disc: float = Field(0.2, ge=0.0)  # metres: the discomfort distance
     d_coll: float = Field(0.0, ge=0.0)  # metres: gaps below this count as contact
     c_time: float = Field(0.0, ge=0.0)  # per second the episode lasts
+    c_time_limit: float = Field(0.0, ge=0.0)  # per whole time limit the episode lasts, paid in proportion
 
 
 class ProgressRewardConfig(ShapedRewardConfig):
@@ -57,8 +61,16 @@ def common_terms(config: ShapedRewardConfig, ctx: StepContext, outcome: np.ndarr
         "goal": config.c_goal * (outcome == SUCCESS),
         "collision": -config.c_coll * ((gap < config.d_coll) & active).sum(axis=1),
         "group": -config.c_group * groups,
-        "time": np.full(outcome.shape, -config.c_time * ctx.time_step),
+        "time": -time_cost(config, ctx, outcome.shape),
     }
+
+
+def time_cost(config: ShapedRewardConfig, ctx: StepContext, shape: tuple[int, ...]) -> np.ndarray:
+    """The step's cost of time (B,): per second, and per share of each row's time limit."""
+    cost = np.full(shape, config.c_time * ctx.time_step)
+    if config.c_time_limit and ctx.time_limit is not None:
+        cost += config.c_time_limit * ctx.time_step / ctx.time_limit  # an unlimited row (inf) pays no share
+    return cost
 
 
 def total(terms: dict[str, np.ndarray]) -> np.ndarray:
