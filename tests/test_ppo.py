@@ -235,8 +235,9 @@ def test_a_finished_run_trains_longer_on_resume_with_more_steps_and_nothing_else
         train_ppo(longer.model_copy(update={"learning_rate": 1e-3}), tmp_path, resume=True, progress=False)
 
 
-def test_a_run_cloned_from_the_ceiling_picks_its_actions_and_keeps_its_labels(tmp_path):
+def test_a_run_cloned_from_the_ceiling_picks_its_actions_and_keeps_its_labels(tmp_path, monkeypatch):
     from crowdnav.policies.privileged_rollout import soft_choice
+    from crowdnav.training import ppo
     from crowdnav.training.imitation import DEMONSTRATIONS_FILE, collect_demonstrations
     from crowdnav.training.ppo import make_venv, new_model
 
@@ -250,7 +251,22 @@ def test_a_run_cloned_from_the_ceiling_picks_its_actions_and_keeps_its_labels(tm
         with torch.no_grad():
             return float((policy.get_distribution(obs).mode().numpy() == data["target"].argmax(axis=1)).mean())
 
-    train_ppo(config, tmp_path, progress=False, stop_after=0)
+    cloning_threads = []
+
+    def imitate(*args, **kwargs):
+        cloning_threads.append(torch.get_num_threads())
+        return real_imitate(*args, **kwargs)
+
+    real_imitate = ppo.imitate
+    monkeypatch.setattr(ppo, "imitate", imitate)
+    threads = torch.get_num_threads()
+    torch.set_num_threads(2)
+    try:
+        train_ppo(config, tmp_path, progress=False, stop_after=0)
+        # The clone is fitted with the run's thread count, not the machine's (sums round by it).
+        assert cloning_threads == [config.torch_threads] and torch.get_num_threads() == 2
+    finally:
+        torch.set_num_threads(threads)
     first = np.load(tmp_path / DEMONSTRATIONS_FILE.format(round=0))
     np.testing.assert_array_equal(first["target"], data["target"])  # the ceiling drove round 0, seeded by the run
     np.testing.assert_array_equal(first["groups"], data["groups"])

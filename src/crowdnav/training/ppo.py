@@ -490,19 +490,21 @@ def train_ppo(config: PPOConfig, out_dir: str | Path, resume: bool = False, prog
     run_log = RunLog(out, tensorboard, PPO_LOG_FIELDS, step_field="steps")
     run_log.keep_until(state.steps if state.steps else -1)  # rows after the checkpoint are logged again
     callback = RunCallback(config, out, venv, state, run_log, progress)
-    if config.imitation is not None and state.steps == 0:
-        callback.init_callback(model)
-        started = time.perf_counter()
-        fit = imitate(model, venv, config, out, callback.robot(), progress)
-        state.seconds += time.perf_counter() - started
-        callback.validate_and_keep("imitation", {"imitation_" + k: v for k, v in fit.items()})
-        callback.clock = time.perf_counter()
     remaining = config.total_steps - state.steps
     if stop_after is not None:
         remaining = min(remaining, max(0, stop_after - state.steps))
+    # The cloning too: torch's sums round differently with another thread count, and the run's
+    # result must not depend on how many cores the machine has.
     threads = torch.get_num_threads()
     torch.set_num_threads(config.torch_threads)
     try:
+        if config.imitation is not None and state.steps == 0:
+            callback.init_callback(model)
+            started = time.perf_counter()
+            fit = imitate(model, venv, config, out, callback.robot(), progress)
+            state.seconds += time.perf_counter() - started
+            callback.validate_and_keep("imitation", {"imitation_" + k: v for k, v in fit.items()})
+            callback.clock = time.perf_counter()
         if remaining > 0:
             model.learn(remaining, callback=callback, reset_num_timesteps=False)
     finally:
