@@ -279,6 +279,20 @@ def test_a_run_cloned_from_the_ceiling_picks_its_actions_and_keeps_its_labels(tm
     assert len(np.unique(data["target"].argmax(axis=1))) > 3  # the ceiling chose among the lattice's actions
     with pytest.raises(ValueError, match="needs action_type 'discrete'"):
         load_ppo_config("smoke", "ppo_group", {"imitation": imitation, "action_type": "continuous"})
+    # Smoothed labels keep the clone's mode and leave PPO other actions to try.
+    from crowdnav.training.imitation import ImitationConfig, clone
+
+    def entropy_and_agreement(smoothing: float) -> tuple[float, float]:
+        policy = new_model(config, make_venv(config, 0)).policy
+        clone(policy, data, ImitationConfig(epochs=40, batch_size=64, label_smoothing=smoothing), seed=0,
+              progress=False)
+        obs = {k: torch.as_tensor(data[k]) for k in policy.observation_space.spaces}
+        with torch.no_grad():
+            entropy = float(policy.get_distribution(obs).distribution.entropy().mean())
+        return entropy, agreement(policy)
+
+    (sure, sure_agreement), (smoothed, smoothed_agreement) = entropy_and_agreement(0.0), entropy_and_agreement(0.3)
+    assert smoothed > sure + 0.5 and smoothed_agreement > sure_agreement - 0.1
     # Soft labels: actions within a few temperatures of the best share its weight; a failure gets none.
     scores = np.array([[1.0, 0.95, -1e6, 0.5]])
     np.testing.assert_allclose(soft_choice(scores, 0.0), [[1.0, 0.0, 0.0, 0.0]])

@@ -46,6 +46,9 @@ class ImitationConfig(BaseModel):
     batch_size: PositiveInt = 1024
     learning_rate: PositiveFloat = 1e-3
     value_coef: float = Field(0.0, ge=0.0)  # weight of the critic's regression (shares the extractor)
+    # Share of every label spread evenly over the lattice: a clone as sure as its labels (the
+    # ceiling's near-one-hot choices) leaves PPO no other action to try.
+    label_smoothing: float = Field(0.0, ge=0.0, lt=1.0)
 
 
 Driver = Callable[[dict[str, np.ndarray]], np.ndarray]  # observation -> lattice indices (E,)
@@ -120,6 +123,7 @@ def clone(policy: ActorCriticPolicy, data: dict[str, np.ndarray], config: Imitat
     tensors = {k: torch.as_tensor(data[k], device=device) for k in keys}
     target = torch.as_tensor(data["target"], device=device)
     best = target.argmax(dim=1)
+    target = (1.0 - config.label_smoothing) * target + config.label_smoothing / target.shape[1]
     returns = torch.as_tensor(data["return"], device=device)
     optimizer = torch.optim.Adam(policy.parameters(), lr=config.learning_rate)
     generator = torch.Generator().manual_seed(seed)
