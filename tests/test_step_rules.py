@@ -89,6 +89,19 @@ def test_reward_terms():
     np.testing.assert_allclose(terms["success"] + terms["collision"] + terms["discomfort"], total)
 
 
+def test_an_episode_another_rule_ends_pays_the_failure_penalty():
+    from crowdnav.sim.termination import INTRUSION
+
+    outcome = np.array([INTRUSION, INTRUSION, COLLISION, TIMEOUT, SUCCESS])
+    ctx = context_with_gaps(np.array([0.1, 0.5, -0.1, 0.5, 0.5]))
+    discomfort = (0.1 - 0.2) * 0.5 * 0.25
+    total, terms = CrowdNavReward(failure=-0.3)(ctx, outcome)
+    np.testing.assert_allclose(total, [-0.3 + discomfort, -0.3, -0.25, 0.0, 1.0])  # not the clock's end
+    np.testing.assert_allclose(terms["failure"], [-0.3, -0.3, 0.0, 0.0, 0.0])
+    crowdnavs, _ = CrowdNavReward()(ctx, outcome)  # CrowdNav's own: an intrusion costs nothing
+    np.testing.assert_allclose(crowdnavs, [discomfort, 0.0, -0.25, 0.0, 1.0])
+
+
 def test_reward_without_humans_is_finite():
     ctx = step_context(0.25, np.zeros((2, 2)), np.zeros((2, 2)), np.full(2, 0.3), np.ones((2, 2)),
                        np.zeros((2, 0, 2)), np.zeros((2, 0, 2)), np.zeros((2, 0)), np.zeros((2, 0), bool),

@@ -97,6 +97,33 @@ def test_the_local_map_layout_travels_with_the_model(tmp_path):
         load_train_config("smoke", "sarl", {"local_map_layout": "crowdnav"})
 
 
+def test_a_value_baseline_in_the_group_setting_keeps_intrusions_and_plans_with_its_reward(tmp_path):
+    from types import SimpleNamespace
+
+    from crowdnav.policies import load_planner
+    from crowdnav.presets import load_preset
+    from crowdnav.sim.step_context import step_context
+    from crowdnav.sim.termination import INTRUSION
+    from crowdnav.training.td_value import kept_in_memory
+
+    assert [kept_in_memory(SimpleNamespace(outcome=o)) for o in ("success", "collision", "intrusion", "timeout")] \
+        == [True, True, True, False]  # CrowdNav drops the clock's ends only
+    group = Run(load_train_config("group", "sarl"))
+    assert group.train_sim.reward.failure == -0.25 and group.val_sim.termination.intrusion == "end"
+    config = load_train_config("smoke", "sarl", {"env_preset": "group_strict", "rl_episodes": 0,
+                                                 "env_overrides": {"reward": {"type": "crowdnav", "failure": -0.5}}})
+    path = train(config, tmp_path, progress=False)
+    assert load_model(path, "sarl")[1]["planner_reward"]["failure"] == -0.5
+    # Evaluated in a setting of CrowdNav's reward, the planner still scores by its own; the shipped one by the setting's.
+    setting = load_preset("group_strict")
+    ctx = step_context(0.25, np.zeros((1, 2)), np.zeros((1, 2)), np.full(1, 0.3), np.full((1, 2), 5.0),
+                       np.full((1, 1, 2), 3.0), np.zeros((1, 1, 2)), np.full((1, 1), 0.3), np.ones((1, 1), bool),
+                       np.full((1, 1), -1), np.zeros(1), None)
+    intruded = np.array([INTRUSION])
+    assert load_planner("sarl", setting, model=path).reward_fn(ctx, intruded)[0][0] == -0.5
+    assert load_planner("sarl", setting).reward_fn(ctx, intruded)[0][0] == 0.0
+
+
 def test_training_leaves_torch_global_rng_alone(tmp_path):
     torch.manual_seed(1234)
     before = torch.get_rng_state()

@@ -383,7 +383,7 @@ def build_parsers() -> tuple[argparse.ArgumentParser, dict[str, argparse.Argumen
     tr = command("train", help="train a value network (imitation of ORCA, then TD learning) or a PPO robot")
     tr.add_argument("--policy", required=True, choices=[*LEARNED_POLICIES, *PPO_NAMES, "predictor"],
                     help="a robot to train, or predictor: the lookahead's learned predictor of the humans")
-    tr.add_argument("--preset", default=None, help="training recipe: paper (default), fresh, fast, smoke for "
+    tr.add_argument("--preset", default=None, help="training recipe: paper (default), fresh, fast, group, smoke for "
                     "value networks; default, curriculum, density, density_finetune, density_imitation, smoke for "
                     "PPO; default, smoke for the predictor")
     tr.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",

@@ -15,6 +15,7 @@ from crowdnav.policies.transition import make_transition
 from crowdnav.sim.config import SimConfig
 from crowdnav.sim.humans import ORCAConfig, SocialForceConfig, orca_params
 from crowdnav.sim.registry import ComponentConfig, Registry, plain_config
+from crowdnav.sim.rewards import REWARDS
 from crowdnav.sim.simulator import Components, make_reward, make_termination
 
 if TYPE_CHECKING:
@@ -106,7 +107,8 @@ def make_policy(name: str, config: SimConfig, safety_space: float = 0.0, model: 
 def load_planner(name: str, config: SimConfig, model: str | Path | None = None,
                  lookahead: str | dict[str, Any] | None = None, components: Components | None = None) -> ValuePlanner:
     """A value-network planner for `config`: the model at `model` (default: the shipped one), predicting the
-    humans by `lookahead` (default: as it was trained)."""
+    humans by `lookahead` (default: as it was trained) and scoring each step by the reward its values
+    were learned with where the model records one (else the setting's)."""
     from crowdnav.policies.model_files import (
         load_model,  # torch only for the learned robots
     )
@@ -122,7 +124,9 @@ def load_planner(name: str, config: SimConfig, model: str | Path | None = None,
     # Models from before the lookahead option were all trained at constant velocity.
     lookahead = lookahead or info.get("train_config", {}).get("lookahead", "constant_velocity")
     c = components or Components()
-    planner = ValuePlanner(network, config.time_step, config.gamma, c.reward or make_reward(config),
+    trained_reward = info.get("planner_reward")
+    reward = c.reward or (REWARDS.build(trained_reward) if trained_reward is not None else make_reward(config))
+    planner = ValuePlanner(network, config.time_step, config.gamma, reward,
                            c.termination or make_termination(config), config.robot.v_pref,
                            transition=make_transition(lookahead, config))
     planner.model_sha256 = info["sha256"]  # which weights it plays (a training run may replace model.pt)

@@ -1,4 +1,4 @@
-"""Typed configuration of value-network training; presets `paper`, `fast`, `fresh` and `smoke`."""
+"""Typed configuration of value-network training; presets `paper`, `fast`, `fresh`, `group` and `smoke`."""
 
 from __future__ import annotations
 
@@ -89,6 +89,11 @@ TRAIN_PRESETS: dict[str, dict[str, Any]] = {
     # at every draw (fresh_targets) so that learning needs fewer episodes; see RESULTS.md.
     "fresh": {"il_epochs": 20, "rl_episodes": 2000, "fresh_targets": True, "epsilon_decay_episodes": 1000,
               "val_every_episodes": 250},
+    # `fresh` in the strict group setting, an intrusion into a group's space paid as a collision is:
+    # a value baseline that knows the rules it is tested by.
+    "group": {"il_epochs": 20, "rl_episodes": 2000, "fresh_targets": True, "epsilon_decay_episodes": 1000,
+              "val_every_episodes": 250, "env_preset": "group_strict",
+              "env_overrides": {"reward": {"type": "crowdnav", "failure": -0.25}}},
     # Seconds-long run for tests and smoke checks.
     "smoke": {"il_episodes": 20, "il_epochs": 2, "rl_episodes": 20, "batches_per_episode": 2, "envs": 10,
               "val_every_episodes": 10, "val_episodes": 10, "target_update_episodes": 10,

@@ -33,6 +33,7 @@ from crowdnav.policies.value_planner import ValuePlanner, evaluate_states
 from crowdnav.presets import load_preset
 from crowdnav.sim.config import SimConfig
 from crowdnav.sim.metrics import episode_metrics
+from crowdnav.sim.outcome import outcome_kind
 from crowdnav.sim.record import EpisodeRecord
 from crowdnav.sim.scenarios import make_scenario
 from crowdnav.sim.simulator import Components, make_reward, make_termination
@@ -73,6 +74,14 @@ def next_state_values(target: nn.Module, record: EpisodeRecord) -> np.ndarray:
     return np.append(values["value"].numpy().astype(np.float64), 0.0)
 
 
+def kept_in_memory(record: EpisodeRecord) -> bool:
+    """Whether an episode's samples enter the memory: CrowdNav keeps those that end in success or
+    collision and drops timeouts; an end another rule registers (a group intruded) is kept as a
+    failure is."""
+    kind = outcome_kind(record.outcome)
+    return kind.ends_episode and not kind.truncation
+
+
 def episode_samples(run: Run, record: EpisodeRecord, imitation: bool) -> Batch:
     """The T samples of one episode as the run's memory stores them.
 
@@ -85,7 +94,7 @@ def episode_samples(run: Run, record: EpisodeRecord, imitation: bool) -> Batch:
         reward, discount = discounted_returns(record.reward, run.step_discount), np.zeros(record.steps)
     elif run.config.fresh_targets:
         reward, discount = record.reward, np.full(record.steps, run.step_discount)
-        discount[-1] = 0.0  # kept episodes end in success or collision
+        discount[-1] = 0.0  # kept episodes end by what happened, not by the clock
     else:
         reward, discount = td_targets(record.reward, next_state_values(run.target, record), run.step_discount), None
     if not run.config.fresh_targets:
@@ -215,7 +224,7 @@ def imitation_phase(run: Run, out: Path, run_log: RunLog, progress: bool) -> Non
     records = run_episodes(sim, lambda: demonstrator, seeds, batch_size=100, progress=progress,
                            components=run.components)
     for record in records:
-        if record.outcome in ("success", "collision"):  # CrowdNav skips timeouts
+        if kept_in_memory(record):
             run.memory.push(episode_samples(run, record, imitation=True))
     loss = math.nan
     if run.memory.size:
@@ -239,9 +248,11 @@ def keep_best(run: Run, out: Path, row: dict[str, Any]) -> None:
     score = validation_score(row)
     if score > run.best:
         run.best = score
+        # The planner scores each step by the reward the values are learned with, wherever it is evaluated.
         save_model(out / MODEL_FILE, run.config.policy, run.network,
                    {"episodes": run.episodes, "phase": row["phase"], **{k: v for k, v in row.items() if k.startswith("val_")},
-                    "train_config": run.config.model_dump(mode="json")}, run.config.network_options())
+                    "train_config": run.config.model_dump(mode="json"),
+                    "planner_reward": run.train_sim.reward.model_dump(mode="json")}, run.config.network_options())
 
 
 def crossed(before: int, after: int, every: int) -> bool:
@@ -266,7 +277,7 @@ def rl_phase(run: Run, out: Path, run_log: RunLog, progress: bool, stop_after: i
         records = run_batch(env, planner, seeds, episode_steps(sim))[:count]
         run.network.train()
         for record in records:
-            if record.outcome in ("success", "collision"):  # CrowdNav drops timeouts here too
+            if kept_in_memory(record):
                 run.memory.push(episode_samples(run, record, imitation=False))
         if run.memory.size:
             losses += [sgd_step(run.network, run.optimizer, run.memory.sample(run.rng, c.batch_size), run.target)
