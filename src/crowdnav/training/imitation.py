@@ -97,19 +97,22 @@ def collect_demonstrations(venv: SB3VecEnv, steps: int, horizon: float, temperat
 
 
 def load_or_collect(out: Path, round_index: int, venv: SB3VecEnv, config: ImitationConfig, gamma: float, seed: int,
-                    driver: Driver | None, progress: bool = True) -> dict[str, np.ndarray]:
-    """Round `round_index`'s labels saved in `out`, else freshly collected and saved there."""
+                    driver: Driver | None, labels_for: str, progress: bool = True) -> dict[str, np.ndarray]:
+    """Round `round_index`'s labels saved in `out` by a run of the same `labels_for` (the run's
+    config, as text), else freshly collected and saved there."""
     path = out / DEMONSTRATIONS_FILE.format(round=round_index)
     if path.exists():
         with np.load(path) as saved:
             data = {k: saved[k] for k in saved.files}
-        if len(data["target"]) >= config.steps:
+        if str(data.pop("labels_for", "")) != labels_for:
+            log.warning("imitation: %s was collected by a run of another config; collecting it again", path)
+        elif len(data["target"]) >= config.steps:
             log.info("imitation: %d saved labels of the ceiling in %s", len(data["target"]), path)
             return data
     data = collect_demonstrations(venv, config.steps, config.horizon, config.temperature, gamma, seed + round_index,
                                   driver, progress)
     tmp = path.with_name(f".{path.name}.tmp.npz")
-    np.savez(tmp, **data)  # type: ignore[arg-type]  # (numpy's stub types **kwds like allow_pickle)
+    np.savez(tmp, **data, labels_for=np.array(labels_for))  # type: ignore[arg-type]  # (numpy's stub types **kwds like allow_pickle)
     tmp.replace(path)
     return data
 

@@ -12,6 +12,7 @@ resumed run is the uninterrupted one.
 
 from __future__ import annotations
 
+import json
 import logging
 import time
 from collections.abc import Callable
@@ -439,10 +440,13 @@ def imitate(model: PPO, venv: SB3VecEnv, config: PPOConfig, out: Path, robot: PP
         chosen = robot.act(obs)
         return np.argmin(((actions[None] - chosen[:, None]) ** 2).sum(-1), axis=1)
 
+    # Saved labels serve a restarted run only if it has the same config (its length aside).
+    labels_for = json.dumps(config.model_dump(mode="json", exclude={"total_steps"}), sort_keys=True)
     parts, fit = [], {}
     for round_index in range(im.rounds):
         driver = None if round_index == 0 else student
-        parts.append(load_or_collect(out, round_index, venv, im, config.gamma, config.seed, driver, progress))
+        parts.append(load_or_collect(out, round_index, venv, im, config.gamma, config.seed, driver, labels_for,
+                                     progress))
         fit = clone(model.policy, concatenated(parts), im, config.seed + round_index, progress)
         log.info("imitation round %d: %d labels, agreement %.2f", round_index, sum(len(p["target"]) for p in parts),
                  fit["agreement"])
