@@ -67,6 +67,12 @@ def test_smooth_avoid_sums_over_every_human_and_penalises_group_space():
     assert terms["group"][0] == -2.0
     assert terms["progress"][0] == 0.0
     assert total[0] == pytest.approx(terms["avoid"][0] - 2.0)
+    # Bounded: the humans 0.4 m and 3.9 m away add nothing (read as written they pay a bonus).
+    assert terms["avoid"][0] > 0
+    bounded = SmoothAvoidReward(SmoothAvoidRewardConfig(c_avoid=0.1, c_group=2.0, bounded=True))
+    assert bounded(ctx, np.array([RUNNING]))[1]["avoid"][0] == 0.0
+    close = context((0.0, 0.0), (0, 0), [(0.7, 0.0), (3.0, 0.0)], [-1, -1])  # gaps 0.1 and 2.4 m
+    assert bounded(close, np.array([RUNNING]))[1]["avoid"][0] == pytest.approx(-0.1 * (0.2 - 0.1))
 
 
 def test_strict_ends_on_intrusion_and_relaxed_does_not():

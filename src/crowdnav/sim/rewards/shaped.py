@@ -3,7 +3,8 @@
 `progress` (eq. 4): R = C_prog (d_goal(t-1) - d_goal(t)) + C_goal 1[success]
     - C_disc sum_i (d_disc - d_i) 1[d_coll <= d_i <= d_disc] - C_coll sum_i 1[d_i < d_coll]
 `smooth_avoid` (eq. 8): the discomfort term without its indicator, over every human:
-    - C_avoid sum_i (d_disc - d_i).
+    - C_avoid sum_i (d_disc - d_i); read as written it pays a bonus for every human farther than
+    d_disc, so `bounded` reads it as a penalty only: - C_avoid sum_i max(0, d_disc - d_i).
 Both add - C_group sum_g 1[inside group g's space] and a cost of time (0 by default) that makes
 waiting and detours expensive: - C_time dt per step of dt seconds, and - C_time_limit dt / T, with T
 the episode's time limit (lasting a whole limit costs C_time_limit at every crowd size, so a large
@@ -50,6 +51,7 @@ class SmoothAvoidRewardConfig(ShapedRewardConfig):
 
     type: Literal["smooth_avoid"] = "smooth_avoid"
     c_avoid: float = Field(0.05, ge=0.0)  # per metre of (d_disc - gap), per human
+    bounded: bool = False  # True: only humans closer than d_disc count (no bonus for distance)
 
 
 def common_terms(config: ShapedRewardConfig, ctx: StepContext, outcome: np.ndarray) -> dict[str, np.ndarray]:
@@ -103,7 +105,10 @@ class SmoothAvoidReward:
         """The reward and its terms."""
         c = self.config
         terms = common_terms(c, ctx, outcome)
-        terms["avoid"] = -c.c_avoid * np.where(ctx.human_active, c.d_disc - ctx.human_gap, 0.0).sum(axis=1)
+        closeness = c.d_disc - ctx.human_gap
+        if c.bounded:
+            closeness = np.maximum(closeness, 0.0)
+        terms["avoid"] = -c.c_avoid * np.where(ctx.human_active, closeness, 0.0).sum(axis=1)
         return total(terms), terms
 
 
