@@ -31,3 +31,15 @@ def test_saved_labels_are_reused_by_the_same_config_and_collected_again_for_anot
     load_or_collect(tmp_path, 1, None, config, 0.99, 0, None, labels_for="run B", progress=False)
     load_or_collect(tmp_path, 0, None, ImitationConfig(steps=8), 0.99, 0, None, labels_for="run B", progress=False)
     assert collected == [4, 4, 4, 8]
+
+
+def test_labels_depend_on_what_acts_before_ppo_only():
+    from crowdnav.training.ppo import labels_key, load_ppo_config
+
+    imitation = {"imitation": {"steps": 256}}
+    base = labels_key(load_ppo_config("smoke", "ppo_group", imitation))
+    assert labels_key(load_ppo_config("smoke", "ppo_group", {**imitation, "batch_size": 128, "n_epochs": 3,
+                                                             "learning_rate": 1e-5, "total_steps": 4096})) == base
+    for changed in ({"seed": 1}, {"imitation": {"steps": 256, "temperature": 0.5}}, {"net_arch": [32, 32]},
+                    {"env_preset": "group_relaxed"}):
+        assert labels_key(load_ppo_config("smoke", "ppo_group", {**imitation, **changed})) != base

@@ -150,14 +150,15 @@ PPO_PRESETS: dict[str, dict[str, Any]] = {
                          "n_steps": 128, "batch_size": 4096, "total_steps": 3_000_000, "learning_rate": 1e-4,
                          "learning_rate_final": 1e-5, "val_every_steps": 250_000, "val_episodes": 240},
     # The ceiling's choices across crowd sizes cloned first (three DAgger rounds, labels smoothed so that
-    # the clone still tries every action), then PPO at a low rate
-    # with collisions and intrusions penalised above the progress of a whole crossing, and a cost of
+    # the clone still tries every action), then PPO at a low rate in batches of the default preset's
+    # size (16 updates per rollout of 16k steps were too few to leave some seeds' clones), with
+    # collisions and intrusions penalised above the progress of a whole crossing, and a cost of
     # time in proportion to each crowd's time limit (a detour that avoids the crowd is not free, and a
     # large crowd's longer limit leaves room to wait for a gap).
     "density_imitation": {"env_preset": "group_strict_ladder", "num_envs": 128,
                           "imitation": {"steps": 32_768, "rounds": 3, "temperature": 0.1,
                                         "label_smoothing": 0.2},
-                          "n_steps": 128, "batch_size": 4096, "total_steps": 2_000_000, "learning_rate": 1e-4,
+                          "n_steps": 128, "batch_size": 1024, "total_steps": 2_000_000, "learning_rate": 1e-4,
                           "learning_rate_final": 1e-5,
                           "reward": {"type": "progress", "c_coll": 15, "c_group": 15, "c_time_limit": 6},
                           "val_every_steps": 131_072, "val_episodes": 240},
@@ -427,6 +428,17 @@ def load_initial_weights(model: PPO, config: PPOConfig) -> None:
                              f"{config.net_arch}, {config.action_type} actions): {err}") from None
 
 
+# Fields that act only after the imitation (PPO's updates and its validation): a run that changes
+# them clones the same labels.
+AFTER_IMITATION = {"total_steps", "n_steps", "batch_size", "n_epochs", "learning_rate", "learning_rate_final",
+                   "gae_lambda", "clip_range", "ent_coef", "val_every_steps", "val_episodes"}
+
+
+def labels_key(config: PPOConfig) -> str:
+    """What the ceiling's saved labels depend on, as text: the config without AFTER_IMITATION."""
+    return json.dumps(config.model_dump(mode="json", exclude=AFTER_IMITATION), sort_keys=True)
+
+
 def imitate(model: PPO, venv: SB3VecEnv, config: PPOConfig, out: Path, robot: PPORobot,
             progress: bool) -> dict[str, float]:
     """The imitation rounds before PPO (`crowdnav.training.imitation`): the ceiling drives the first,
@@ -440,8 +452,7 @@ def imitate(model: PPO, venv: SB3VecEnv, config: PPOConfig, out: Path, robot: PP
         chosen = robot.act(obs)
         return np.argmin(((actions[None] - chosen[:, None]) ** 2).sum(-1), axis=1)
 
-    # Saved labels serve a restarted run only if it has the same config (its length aside).
-    labels_for = json.dumps(config.model_dump(mode="json", exclude={"total_steps"}), sort_keys=True)
+    labels_for = labels_key(config)
     parts, fit = [], {}
     for round_index in range(im.rounds):
         driver = None if round_index == 0 else student
