@@ -149,18 +149,14 @@ PPO_PRESETS: dict[str, dict[str, Any]] = {
     "density_finetune": {"env_preset": "group_strict_ladder", "init_model": "pretrained", "num_envs": 128,
                          "n_steps": 128, "batch_size": 4096, "total_steps": 3_000_000, "learning_rate": 1e-4,
                          "learning_rate_final": 1e-5, "val_every_steps": 250_000, "val_episodes": 240},
-    # The ceiling's choices across crowd sizes cloned first (three DAgger rounds, labels smoothed so that
-    # the clone still tries every action), then PPO at a low rate in batches of the default preset's
-    # size (16 updates per rollout of 16k steps were too few to leave some seeds' clones), with
-    # collisions and intrusions penalised above the progress of a whole crossing, and a cost of
-    # time in proportion to each crowd's time limit (a detour that avoids the crowd is not free, and a
-    # large crowd's longer limit leaves room to wait for a gap).
+    # The ceiling's choices across crowd sizes cloned first (three DAgger rounds), then PPO at a low rate
+    # with collisions and intrusions penalised above the progress of a whole crossing, and a cost of
+    # time (a detour that avoids the crowd is not free). RESULTS.md has the variants tried against it.
     "density_imitation": {"env_preset": "group_strict_ladder", "num_envs": 128,
-                          "imitation": {"steps": 32_768, "rounds": 3, "temperature": 0.1,
-                                        "label_smoothing": 0.2},
-                          "n_steps": 128, "batch_size": 1024, "total_steps": 2_000_000, "learning_rate": 1e-4,
-                          "learning_rate_final": 1e-5,
-                          "reward": {"type": "progress", "c_coll": 15, "c_group": 15, "c_time_limit": 6},
+                          "imitation": {"steps": 32_768, "rounds": 3, "temperature": 0.1},
+                          "n_steps": 128, "batch_size": 4096, "total_steps": 2_000_000, "learning_rate": 5e-5,
+                          "learning_rate_final": 5e-6,
+                          "reward": {"type": "progress", "c_coll": 15, "c_group": 15, "c_time": 0.2},
                           "val_every_steps": 131_072, "val_episodes": 240},
     "smoke": {"num_envs": 8, "total_steps": 2048, "n_steps": 64, "batch_size": 256, "n_epochs": 2,
               "val_every_steps": 1024, "val_episodes": 10},
