@@ -51,6 +51,4 @@ def step_geometry(robot_position, robot_velocity, robot_radius, robot_goal, huma
         for k in range(2):
             next_position[e, k] = robot_position[e, k] + robot_velocity[e, k] * time_step
         goal_distance[e] = np.hypot(robot_position[e, 0] - robot_goal[e, 0], robot_position[e, 1] - robot_goal[e, 1])
-        next_goal_distance[e] = np.hypot(next_position[e, 0] - robot_goal[e, 0],
-                                           next_position[e, 1] - robot_goal[e, 1])
-
+        next_goal_distance[e] = np.hypot(next_position[e, 0] - robot_goal[e, 0], next_position[e, 1] - robot_goal[e, 1])

@@ -41,9 +41,9 @@ def step_context(time_step: float, robot_position: np.ndarray, robot_velocity: n
     b = robot_radius.shape[0]
     gaps, min_gap, next_position = np.empty(human_radius.shape), np.empty(b), np.empty((b, 2))
     goal_distance, next_goal_distance = np.empty(b), np.empty(b)
-    step_geometry(robot_position, robot_velocity, robot_radius, robot_goal, human_position,
-                              human_velocity, human_radius, human_active, time_step, gaps, min_gap, next_position,
-                              goal_distance, next_goal_distance)
+    step_geometry(robot_position, robot_velocity, robot_radius, robot_goal, human_position, human_velocity,
+                  human_radius, human_active, time_step, gaps, min_gap, next_position, goal_distance,
+                  next_goal_distance)
     if (human_group >= 0).any():
         # Where the step ends: the robot moved, the humans at their pre-step velocity (as for collisions).
         groups = np.empty((human_group.shape[0], max_groups(human_group.shape[1])))

@@ -84,8 +84,8 @@ def _orca(config: ORCAConfig) -> ORCAHumans:
 def fill_agents(human_position, human_velocity, human_radius, human_v_pref, human_active, human_goal,
                  robot_position, robot_velocity, robot_radius, robot_v_pref, robot_visible, running,
                  radius_margin, position, velocity, radius, max_speed, pref, compute, observable):
-    """Write ORCA's agent arrays (E, N + 1, ...) from `AgentArrays`: humans first, toward their
-    goals at most at v_pref, computed where active and running; the robot last, never computed,
+    """Write ORCA's agent arrays (E, N + 1, ...; an `AgentArrays`' position ... observable) from
+    the world's: humans first, toward their goals at most at v_pref, computed where active and running; the robot last, never computed,
     observable when visible; radii inflated by `radius_margin`."""
     n_envs, n = human_position.shape[0], human_position.shape[1]
     for e in range(n_envs):
